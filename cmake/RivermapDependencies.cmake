@@ -1,0 +1,40 @@
+# Every third-party package is found here, once. Debian 12 packages only (deploy/packages.txt lists them).
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CycloneDDS 0.10 REQUIRED)            # also brings idlc_generate()
+find_package(octomap 1.9 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)          # scenario, manifest and report files (JSON)
+find_package(CLI11 2.1 REQUIRED)                   # command lines of every program
+find_package(GTest 1.12 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)   # PNG plots of the evaluation tool
+
+# PCL: only the components we use. Its config is slow and drags VTK flags; keep it to these.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+
+# Debian ships only FindGeographicLib.cmake (no config package): make the imported target once.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib 2.1 REQUIRED)
+if(NOT TARGET GeographicLib::GeographicLib)
+  add_library(GeographicLib::GeographicLib UNKNOWN IMPORTED)
+  set_target_properties(GeographicLib::GeographicLib PROPERTIES
+    IMPORTED_LOCATION "${GeographicLib_LIBRARIES}"
+    INTERFACE_INCLUDE_DIRECTORIES "${GeographicLib_INCLUDE_DIRS}")
+endif()
+
+# OctoMap's config exports plain variables; wrap them in a target too.
+if(NOT TARGET rivermap_octomap)
+  add_library(rivermap_octomap INTERFACE)
+  target_include_directories(rivermap_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(rivermap_octomap INTERFACE ${OCTOMAP_LIBRARIES})
+  add_library(rivermap::octomap ALIAS rivermap_octomap)
+endif()
+
+# PCL likewise, as one interface target, so only the targets that need PCL see its headers.
+if(NOT TARGET rivermap_pcl)
+  add_library(rivermap_pcl INTERFACE)
+  target_include_directories(rivermap_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(rivermap_pcl INTERFACE ${PCL_LIBRARIES})
+  target_compile_definitions(rivermap_pcl INTERFACE ${PCL_DEFINITIONS})
+  add_library(rivermap::pcl ALIAS rivermap_pcl)
+endif()

@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+# Real recordings shipped beside the repository (gpsd logs, Velodyne captures); CI copies shared/ there too.
+set(RIVERMAP_REAL_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/real" CACHE PATH "real sensor recordings")
+
+# One gtest executable per module; every test case is registered with CTest.
+function(rivermap_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  rivermap_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    RIVERMAP_REAL_DATA_DIR="${RIVERMAP_REAL_DATA_DIR}"
+    RIVERMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RIVERMAP_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(io)
+add_subdirectory(geo)
+add_subdirectory(nmea)
+add_subdirectory(dataset)
+add_subdirectory(sim)
+add_subdirectory(eval)
+add_subdirectory(bench)

@@ -17,7 +17,10 @@ constexpr std::string_view kHeader = "stamp_s,cover,monotonous_wall";
 std::vector<SectionLabel> readSectionLabels(const std::filesystem::path& path) {
   std::istringstream in(readFile(path));
   std::string line;
-  if (!std::getline(in, line) || splitFields(line, ',').size() != 3 || line.rfind(kHeader, 0) != 0)
+  const bool has_header = static_cast<bool>(std::getline(in, line));
+  if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files from spreadsheets
+  // The whole line must match: a prefix test accepted "monotonous_wall_x" and other headers.
+  if (!has_header || line != kHeader)
     throw InputError(path.string() + ":1: expected header '" + std::string(kHeader) + "'");
   std::vector<SectionLabel> labels;
   for (size_t line_number = 2; std::getline(in, line); ++line_number) {

@@ -1,1 +1,4 @@
-# (filled in by the module's owner)
+# NMEA 0183: checksums and framing, sentence decoding, epoch-grouping log reader, sentence writer.
+rivermap_library(nmea
+  SOURCES gnss_fix.cpp nmea_sentence.cpp nmea_decode.cpp nmea_log.cpp nmea_writer.cpp
+  PUBLIC_DEPS rivermap::core rivermap::io)

@@ -1,6 +1,6 @@
 # Unit tests of rivermap::eval on synthetic trajectories perturbed by known amounts, and CLI tests.
 rivermap_gtest(test_eval
-  SOURCES error_stats_test.cpp association_test.cpp evaluation_test.cpp
+  SOURCES error_stats_test.cpp association_test.cpp evaluation_test.cpp outputs_test.cpp
   DEPS rivermap::eval)
 
 # gtest_discover_tests names the cases Suite.Case; this one entry runs them all so "ctest -R eval" covers them.

@@ -1,1 +1,2 @@
-# (filled in by the program's owner)
+# rivermap-eval: ATE/RPE of an estimated trajectory against ground truth, per river section.
+rivermap_program(rivermap-eval SOURCES main.cpp DEPS rivermap::eval rivermap::io rivermap::nmea CLI11::CLI11)

@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "shared/core/input_error.hpp"
 #include "shared/io/atomic_file.hpp"
@@ -284,13 +285,12 @@ Sources sourcesOf(const PcdHeader& header, const std::string& where) {
     offset_bytes += f.size_bytes * f.count;
     column += f.count;
   }
-  for (const Source* axis : {&sources.x, &sources.y, &sources.z})
-    if (!axis->present) {
-      std::string have;
-      for (const auto& f : header.fields) have += " " + std::string(f.name);
-      throw InputError(where + ": field FIELDS: no '" + std::string(axis == &sources.x ? "x" : axis == &sources.y ? "y" : "z") +
-                       "' field (have:" + have + ")");
-    }
+  for (const auto& [axis, axis_name] : {std::pair{&sources.x, "x"}, {&sources.y, "y"}, {&sources.z, "z"}}) {
+    if (axis->present) continue;
+    std::string have;
+    for (const auto& f : header.fields) have += " " + std::string(f.name);
+    throw InputError(where + ": field FIELDS: no '" + axis_name + "' field (have:" + have + ")");
+  }
   if (sources.t.present && isInteger(sources.t.scalar)) sources.t.scale = 1e-9;
   return sources;
 }

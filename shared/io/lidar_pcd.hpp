@@ -29,6 +29,7 @@ using LidarCloud = std::vector<LidarPoint>;
 void writeLidarPcd(const std::filesystem::path& path, const LidarCloud& cloud);
 
 /// Replaces `out`'s content, reusing its capacity (hot loops read thousands of frames into one cloud).
+/// After an InputError `out`'s content is unspecified.
 void readLidarPcd(const std::filesystem::path& path, LidarCloud& out);
 LidarCloud readLidarPcd(const std::filesystem::path& path);
 

@@ -32,7 +32,7 @@ struct GnssFix {
   double longitude_deg = kNaN;  ///< WGS84, east positive
   double altitude_msl_m = kNaN;     ///< orthometric height (GGA altitude)
   double geoid_separation_m = kNaN; ///< ellipsoid minus geoid (GGA field 11)
-  SolutionKind kind = SolutionKind::kNone;
+  SolutionKind kind = SolutionKind::kNone;  ///< kNone = no fix; the reader then leaves the position NaN
   int satellites_used = -1;
   double hdop = kNaN;
   double dgps_age_s = kNaN;

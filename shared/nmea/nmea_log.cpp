@@ -145,15 +145,20 @@ void NmeaParser::skip(size_t& counter, const std::string& why) {
   if (problems_.size() < kMaxProblems) problems_.push_back("line " + std::to_string(stats_.lines) + ": " + why);
 }
 
-std::vector<GnssFix> readNmeaLog(const std::filesystem::path& path, NmeaStats* stats) {
+std::vector<GnssFix> readNmeaLog(const std::filesystem::path& path, NmeaParser& parser) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open for reading");
-  NmeaParser parser;
   std::vector<GnssFix> fixes;
   std::string line;
   while (std::getline(in, line)) parser.feed(line, fixes);
   if (in.bad()) throw InputError(path.string() + ": read error");
   parser.finish(fixes);
+  return fixes;
+}
+
+std::vector<GnssFix> readNmeaLog(const std::filesystem::path& path, NmeaStats* stats) {
+  NmeaParser parser;
+  auto fixes = readNmeaLog(path, parser);
   if (stats) *stats = parser.stats();
   return fixes;
 }

@@ -15,6 +15,9 @@
 // without one; we do not, since a line cut short cannot then be told from a whole one). Sentence types we do
 // not use (GSV, GSA, VTG, GLL, proprietary $P..., AIS !AIVDM, ...) count as unsupported. A sentence with a
 // field we cannot read, without a time, or a line that is no sentence at all counts as malformed.
+//
+// No fix: kind kNone always comes with a NaN position and altitude, also when the receiver repeats its last
+// position in a no-fix sentence; so does a satellite solution (GGA/GNS quality 1..5) from 0 satellites.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -71,5 +74,7 @@ class NmeaParser {
 /// Reads a whole log. Throws InputError only when the file cannot be opened or read; every bad line is
 /// counted in `stats` and skipped.
 std::vector<GnssFix> readNmeaLog(const std::filesystem::path& path, NmeaStats* stats = nullptr);
+/// The same with a caller's parser, whose stats() and problems() then describe the log.
+std::vector<GnssFix> readNmeaLog(const std::filesystem::path& path, NmeaParser& parser);
 
 }  // namespace rivermap::nmea

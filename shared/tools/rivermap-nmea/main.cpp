@@ -5,14 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "shared/core/input_error.hpp"
 #include "shared/io/atomic_file.hpp"
 #include "shared/nmea/nmea_log.hpp"
 
@@ -39,17 +37,6 @@ std::string csvRow(const GnssFix& fix) {
          (fix.satellites_used >= 0 ? std::to_string(fix.satellites_used) : "") + "," + number(fix.hdop, 2) + "," +
          number(fix.sigma_latitude_m, 3) + "," + number(fix.sigma_longitude_m, 3) + "," +
          number(fix.sigma_altitude_m, 3) + "\n";
-}
-
-std::vector<GnssFix> decode(const std::string& path, NmeaParser& parser) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw rivermap::InputError(path + ": cannot open for reading");
-  std::vector<GnssFix> fixes;
-  std::string line;
-  while (std::getline(in, line)) parser.feed(line, fixes);
-  if (in.bad()) throw rivermap::InputError(path + ": read error");
-  parser.finish(fixes);
-  return fixes;
 }
 
 std::string summary(const std::string& path, const std::vector<GnssFix>& fixes, const NmeaParser& parser) {
@@ -91,7 +78,7 @@ int main(int argc, char** argv) {
 
   try {
     NmeaParser parser;
-    const auto fixes = decode(log_path, parser);
+    const auto fixes = rivermap::nmea::readNmeaLog(log_path, parser);
     std::string csv = std::string(kHeader) + "\n";
     for (const auto& fix : fixes) csv += csvRow(fix);
     if (output_path.empty()) {

@@ -1,1 +1,7 @@
-# (filled in by the module's owner)
+# The simulated urban river: world, boat motion, Velodyne LiDARs, GNSS receiver, pass generation.
+rivermap_library(sim
+  SOURCES polyline.cpp world.cpp world_builder.cpp world_json.cpp scenario.cpp ray_caster.cpp boat_motion.cpp
+          velodyne_beams.cpp lidar_model.cpp gnss_model.cpp section_labeler.cpp pass_generator.cpp world_summary.cpp
+  PUBLIC_DEPS rivermap::io rivermap::geo rivermap::nmea rivermap::dataset Threads::Threads
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(rivermap_sim PRIVATE RIVERMAP_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")

@@ -1,1 +1,1 @@
-# (filled in by the program's owner)
+rivermap_program(rivermap-sim SOURCES main.cpp DEPS rivermap::sim CLI11::CLI11)

@@ -1,0 +1,63 @@
+#include "shared/dataset/pass_dataset.hpp"
+
+#include "shared/core/input_error.hpp"
+#include "shared/io/section_labels_csv.hpp"
+#include "shared/io/tum_trajectory.hpp"
+
+namespace rivermap::dataset {
+
+namespace {
+void requireFile(const std::filesystem::path& path, const std::string& what) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path.string() + ": missing (" + what + ")");
+}
+}  // namespace
+
+PassDataset PassDataset::open(const std::filesystem::path& folder) {
+  PassDataset d;
+  d.folder_ = folder;
+  const auto manifest_path = folder / "manifest.json";
+  requireFile(manifest_path, "the pass manifest");
+  d.manifest_ = readManifest(manifest_path);
+  for (const auto& lidar : d.manifest_.lidars) {
+    const auto dir = folder / lidar.frames_dir;
+    requireFile(dir / "frames.csv", "frame index of " + lidar.name);
+    auto frames = readFrameIndex(dir / "frames.csv");
+    for (const auto& f : frames) requireFile(dir / f.file, "frame " + std::to_string(f.index) + " of " + lidar.name);
+    if (!lidar.ground_truth.empty()) requireFile(folder / lidar.ground_truth, "ground truth of " + lidar.name);
+    d.frames_[lidar.name] = std::move(frames);
+  }
+  requireFile(folder / d.manifest_.gnss.log, "GNSS log");
+  if (!d.manifest_.labels.empty()) requireFile(folder / d.manifest_.labels, "section labels");
+  return d;
+}
+
+const std::vector<FrameEntry>& PassDataset::frames(const std::string& lidar) const {
+  const auto it = frames_.find(lidar);
+  if (it == frames_.end()) throw InputError(folder_.string() + ": no lidar named '" + lidar + "'");
+  return it->second;
+}
+
+std::filesystem::path PassDataset::framePath(const std::string& lidar, std::size_t index) const {
+  const auto& list = frames(lidar);
+  if (index >= list.size())
+    throw InputError(folder_.string() + ": " + lidar + " has " + std::to_string(list.size()) + " frames, asked for " +
+                     std::to_string(index));
+  return folder_ / manifest_.lidar(lidar).frames_dir / list[index].file;
+}
+
+void PassDataset::loadFrame(const std::string& lidar, std::size_t index, io::LidarCloud& cloud) const {
+  io::readLidarPcd(framePath(lidar, index), cloud);
+}
+
+Trajectory PassDataset::lidarGroundTruth(const std::string& lidar) const {
+  const auto& entry = manifest_.lidar(lidar);
+  if (entry.ground_truth.empty()) throw InputError(folder_.string() + ": " + lidar + " has no ground truth");
+  return io::readTum(folder_ / entry.ground_truth);
+}
+
+std::vector<SectionLabel> PassDataset::labels() const {
+  if (manifest_.labels.empty()) throw InputError(folder_.string() + ": the pass has no section labels");
+  return io::readSectionLabels(folder_ / manifest_.labels);
+}
+
+}  // namespace rivermap::dataset

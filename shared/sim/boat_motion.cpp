@@ -1,0 +1,165 @@
+#include "shared/sim/boat_motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "shared/core/input_error.hpp"
+
+namespace rivermap::sim {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kKnot_mps = 1852.0 / 3600.0;
+constexpr double kRate_hz = 200.0;
+constexpr double kBrake_mps2 = 0.25, kAccelerate_mps2 = 0.15;
+
+// A smooth bounded signal: two sinusoids with random phases. Its peak rate is 2 pi sum(a_i / T_i).
+struct Wave {
+  double a1, t1, p1, a2, t2, p2;
+  double operator()(double x) const {
+    return a1 * std::sin(2.0 * M_PI * x / t1 + p1) + a2 * std::sin(2.0 * M_PI * x / t2 + p2);
+  }
+};
+
+Wave randomWave(std::mt19937_64& rng, double a1, double t1_lo, double t1_hi, double a2, double t2_lo, double t2_hi) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  return {a1 * (0.7 + 0.3 * u(rng)), t1_lo + (t1_hi - t1_lo) * u(rng), 2.0 * M_PI * u(rng),
+          a2 * (0.7 + 0.3 * u(rng)), t2_lo + (t2_hi - t2_lo) * u(rng), 2.0 * M_PI * u(rng)};
+}
+
+}  // namespace
+
+double Route::widthAt(double s_m) const {
+  if (width_m.empty()) return 0.0;
+  const double step = path.length_m() / static_cast<double>(std::max<size_t>(1, width_m.size() - 1));
+  const size_t i = std::min(width_m.size() - 1, static_cast<size_t>(std::max(0.0, s_m / step)));
+  return width_m[i];
+}
+
+Route buildRoute(const World& world, const PassConfig& pass) {
+  std::vector<Eigen::Vector2d> joined;
+  std::vector<double> widths;
+  for (const auto& leg : pass.route) {
+    const Reach& reach = world.reach(leg.reach);
+    const double length = reach.centerline.length_m();
+    if (std::min(leg.from_s_m, leg.to_s_m) < 0.0 || std::max(leg.from_s_m, leg.to_s_m) > length + 1e-6)
+      throw InputError("pass '" + pass.name + "': leg on reach '" + leg.reach + "' leaves the reach (length " +
+                       std::to_string(length) + " m)");
+    const double step = leg.to_s_m >= leg.from_s_m ? 1.0 : -1.0;
+    for (double s = leg.from_s_m; step * (leg.to_s_m - s) >= 0.0; s += step) {
+      joined.push_back(reach.centerline.pointAt(s));
+      widths.push_back(reach.widthAt(s));
+    }
+  }
+  // Round the corners between legs: a moving average over +-12 m keeps the path inside the junction.
+  constexpr int kHalfWindow = 12;
+  std::vector<Eigen::Vector2d> smooth(joined.size());
+  for (size_t i = 0; i < joined.size(); ++i) {
+    const int n = static_cast<int>(joined.size());
+    const int reach_out = std::min({kHalfWindow, static_cast<int>(i), n - 1 - static_cast<int>(i)});
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int k = -reach_out; k <= reach_out; ++k) sum += joined[static_cast<size_t>(static_cast<int>(i) + k)];
+    smooth[i] = sum / (2 * reach_out + 1);
+  }
+  Route route;
+  route.path = Polyline::smoothThrough(smooth, 1.0);
+  route.width_m.resize(route.path.points().size());
+  for (size_t i = 0; i < route.width_m.size(); ++i)
+    route.width_m[i] = widths[std::min(widths.size() - 1, i * widths.size() / std::max<size_t>(1, route.width_m.size()))];
+  return route;
+}
+
+BoatTrajectory BoatTrajectory::generate(const Route& route, const PassConfig& pass, double start_stamp_s, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  const double length = route.path.length_m();
+  const double v_mid = 0.5 * (pass.speed_kn[0] + pass.speed_kn[1]) * kKnot_mps;
+  const double v_amp = 0.5 * (pass.speed_kn[1] - pass.speed_kn[0]) * kKnot_mps;
+  const Wave cruise = randomWave(rng, 0.7, 60.0, 120.0, 0.3, 20.0, 40.0);      // in [-1, 1]
+  const Wave wander = randomWave(rng, 0.65, 160.0, 300.0, 0.35, 50.0, 90.0);   // over distance, in [-1, 1]
+  // Roll/pitch: <= 2.6 deg with a peak rate of ~1.4 deg/s (0.28 deg per 0.2 s), as the paper observed.
+  const Wave roll = randomWave(rng, 1.9 * kDeg, 17.0, 22.0, 0.7 * kDeg, 9.0, 12.0);
+  const Wave pitch = randomWave(rng, 1.6 * kDeg, 18.0, 24.0, 0.6 * kDeg, 9.0, 13.0);
+  const Wave yaw_wiggle = randomWave(rng, 1.2 * kDeg, 20.0, 35.0, 0.4 * kDeg, 8.0, 12.0);
+
+  std::vector<StopConfig> stops = pass.stops;
+  std::sort(stops.begin(), stops.end(), [](const auto& a, const auto& b) { return a.at_fraction < b.at_fraction; });
+  size_t next_stop = 0;
+  double stop_elapsed = -1.0;  // < 0: not stopped
+
+  BoatTrajectory trajectory;
+  const double dt = 1.0 / kRate_hz;
+  double s = 0.0, v = v_mid, t = 0.0;
+  while (s < length) {
+    const double cruise_v = v_mid + v_amp * cruise(t);
+    double target_v = cruise_v, turn_rad = 0.0;
+    if (next_stop < stops.size()) {
+      const StopConfig& stop = stops[next_stop];
+      const double stop_s = stop.at_fraction * length;
+      if (stop_elapsed >= 0.0) {
+        target_v = 0.0;
+        v = 0.0;
+        stop_elapsed += dt;
+        // Slow turn on the spot: out over the first half of the stop, back over the second.
+        const double u = stop_elapsed / stop.duration_s;
+        turn_rad = stop.turn_deg * kDeg * std::sin(M_PI * std::clamp(u, 0.0, 1.0));
+        if (stop_elapsed >= stop.duration_s) stop_elapsed = -1.0, ++next_stop;
+      } else if (stop_s - s <= v * v / (2.0 * kBrake_mps2)) {
+        target_v = 0.0;
+        if (v < 0.05 || s >= stop_s) stop_elapsed = 0.0, v = 0.0;
+      }
+    }
+    if (stop_elapsed < 0.0) {
+      const double max_dv = (target_v < v ? kBrake_mps2 : kAccelerate_mps2) * dt;
+      v += std::clamp(target_v - v, -max_dv, max_dv);
+    }
+    const double half_width = 0.5 * route.widthAt(s);
+    const double amplitude = pass.lateral_wander_fraction * 2.0 * half_width;
+    const double lateral = amplitude * wander(s);
+    const double lateral_slope = amplitude * (wander(s + 0.5) - wander(s - 0.5));
+    const Eigen::Vector2d xy = route.path.pointAt(s) + lateral * route.path.normalAt(s);
+    const double yaw = route.path.headingAt(s) + std::atan(lateral_slope) + yaw_wiggle(t) + turn_rad;
+
+    BoatSample sample;
+    sample.stamp_s = start_stamp_s + t;
+    sample.position_m = Eigen::Vector3d(xy.x(), xy.y(), pass.water_level_m + 0.02 * std::sin(2.0 * M_PI * t / 3.1));
+    sample.orientation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                         Eigen::AngleAxisd(pitch(t), Eigen::Vector3d::UnitY()) *
+                         Eigen::AngleAxisd(roll(t), Eigen::Vector3d::UnitX());
+    sample.travelled_m = s;
+    sample.speed_mps = v;
+    trajectory.samples_.push_back(sample);
+    s += v * dt;
+    t += dt;
+  }
+  return trajectory;
+}
+
+size_t BoatTrajectory::indexBefore(double stamp_s) const {
+  const double u = (stamp_s - samples_.front().stamp_s) * rate_hz_;
+  return std::min(samples_.size() - 2, static_cast<size_t>(std::max(0.0, u)));
+}
+
+Eigen::Isometry3d BoatTrajectory::T_map_body(double stamp_s) const {
+  const size_t i = indexBefore(stamp_s);
+  const BoatSample &a = samples_[i], &b = samples_[i + 1];
+  const double u = std::clamp((stamp_s - a.stamp_s) * rate_hz_, 0.0, 1.0);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = a.orientation.slerp(u, b.orientation).toRotationMatrix();
+  T.translation() = a.position_m + u * (b.position_m - a.position_m);
+  return T;
+}
+
+Eigen::Vector3d BoatTrajectory::velocity_mps(double stamp_s) const {
+  const size_t i = indexBefore(stamp_s);
+  return (samples_[i + 1].position_m - samples_[i].position_m) * rate_hz_;
+}
+
+double BoatTrajectory::travelled_m(double stamp_s) const {
+  const size_t i = indexBefore(stamp_s);
+  const double u = std::clamp((stamp_s - samples_[i].stamp_s) * rate_hz_, 0.0, 1.0);
+  return samples_[i].travelled_m + u * (samples_[i + 1].travelled_m - samples_[i].travelled_m);
+}
+
+}  // namespace rivermap::sim

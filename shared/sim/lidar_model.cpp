@@ -1,0 +1,87 @@
+#include "shared/sim/lidar_model.hpp"
+
+#include <cmath>
+#include <random>
+
+namespace rivermap::sim {
+
+namespace {
+constexpr double kMixedPixelJump_m = 0.5;
+constexpr float kWaterIntensity = 3.0f;
+}  // namespace
+
+LidarModel::LidarModel(const LidarConfig& config, const RayCaster& caster, double water_level_m)
+    : config_(config), caster_(caster), water_level_m_(water_level_m), beams_(velodyneBeams(config.model)),
+      steps_(static_cast<std::size_t>(std::lround(360.0 / config.azimuth_step_deg))),
+      T_body_sensor_(config.T_body_sensor.transform()) {}
+
+ScanCounts LidarModel::scan(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, io::LidarCloud& cloud) const {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> range_noise(0.0, config_.range_noise_m);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  ScanCounts counts;
+  cloud.clear();
+  const double step_s = sweepDuration_s() / static_cast<double>(steps_);
+  const double step_rad = 2.0 * M_PI / static_cast<double>(steps_);
+  std::vector<double> previous_range(beams_.size(), -1.0);  // per laser, for mixed pixels at edges
+  for (std::size_t k = 0; k < steps_; ++k) {
+    const double t_step = static_cast<double>(k) * step_s;
+    const Eigen::Isometry3d T_map_sensor = boat.T_map_body(stamp_s + t_step) * T_body_sensor_;
+    const Eigen::Vector3d origin = T_map_sensor.translation();
+    const double rotor_rad = static_cast<double>(k) * step_rad;
+    for (std::size_t laser = 0; laser < beams_.size(); ++laser) {
+      const LaserBeam& beam = beams_[laser];
+      ++counts.rays;
+      // Clockwise rotor, x forward, y left (the ROS velodyne convention).
+      const double azimuth = rotor_rad + beam.azimuth_offset_rad;
+      const Eigen::Vector3d d_sensor(std::cos(beam.elevation_rad) * std::cos(azimuth),
+                                     -std::cos(beam.elevation_rad) * std::sin(azimuth), std::sin(beam.elevation_rad));
+      const Eigen::Vector3d d_map = T_map_sensor.linear() * d_sensor;
+      // Nothing beyond the water surface can be seen: cast only up to it.
+      const double t_water = d_map.z() < 0.0 ? (water_level_m_ - origin.z()) / d_map.z() : -1.0;
+      const bool reaches_water = t_water > 0.0 && t_water < config_.max_range_m;
+      RayHit hit;
+      bool solid = caster_.cast(origin, d_map, reaches_water ? t_water : config_.max_range_m, hit);
+      double range = solid ? hit.range_m : -1.0;
+      float intensity = 0.0f;
+      bool water = false;
+      // The water surface swallows the beam unless it is close and lucky.
+      if (reaches_water && !solid && t_water < config_.water_return_max_range_m &&
+          unit(rng) < config_.water_return_probability) {
+        range = t_water;
+        water = true;
+        intensity = kWaterIntensity;
+      }
+      if (solid) {
+        const double incidence = std::abs(hit.normal.dot(d_map));
+        intensity = static_cast<float>(255.0 * caster_.boxes()[static_cast<std::size_t>(hit.box)].reflectivity *
+                                       (0.3 + 0.7 * incidence));
+      }
+      const double last = previous_range[laser];
+      previous_range[laser] = range;
+      if (unit(rng) < config_.spike_fraction) {  // spike: a return at a random range along the beam
+        range = config_.min_range_m + unit(rng) * (0.5 * config_.max_range_m - config_.min_range_m);
+        intensity = static_cast<float>(255.0 * unit(rng));
+        ++counts.spikes;
+      } else if (range > 0.0 && last > 0.0 && std::abs(range - last) > kMixedPixelJump_m &&
+                 unit(rng) < config_.mixed_pixel_probability) {
+        range = std::min(range, last) + unit(rng) * std::abs(range - last);  // a foreground/background blend
+        ++counts.mixed_pixels;
+      }
+      if (range <= 0.0) continue;
+      if (unit(rng) < config_.dropout_fraction) {
+        ++counts.dropped;
+        continue;
+      }
+      range += range_noise(rng);
+      if (range < config_.min_range_m || range > config_.max_range_m) continue;
+      const Eigen::Vector3f p = (d_sensor * range).cast<float>();
+      cloud.push_back({p.x(), p.y(), p.z(), intensity, beam.ring, static_cast<float>(t_step + beam.firing_offset_s)});
+      ++counts.returns;
+      counts.water_returns += water ? 1 : 0;
+    }
+  }
+  return counts;
+}
+
+}  // namespace rivermap::sim

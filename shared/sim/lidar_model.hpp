@@ -1,0 +1,40 @@
+#pragma once
+// A spinning Velodyne on the moving boat: each azimuth step fires from the sensor pose at its own time, so
+// the sweep is distorted by the motion as on the real sensor. Range noise, dropout, spikes, mixed pixels at
+// edges, rare water returns near the boat. Points are written in the sensor frame at their firing time.
+#include <cstdint>
+#include <vector>
+
+#include "shared/io/lidar_pcd.hpp"
+#include "shared/sim/boat_motion.hpp"
+#include "shared/sim/ray_caster.hpp"
+#include "shared/sim/scenario.hpp"
+#include "shared/sim/velodyne_beams.hpp"
+
+namespace rivermap::sim {
+
+struct ScanCounts {
+  std::size_t rays = 0, returns = 0, water_returns = 0, spikes = 0, mixed_pixels = 0, dropped = 0;
+};
+
+class LidarModel {
+ public:
+  LidarModel(const LidarConfig& config, const RayCaster& caster, double water_level_m);
+
+  /// One sweep starting at `stamp_s`. `cloud` is cleared and refilled (its capacity is reused).
+  ScanCounts scan(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, io::LidarCloud& cloud) const;
+
+  double sweepDuration_s() const { return 1.0 / config_.rate_hz; }
+  std::size_t raysPerSweep() const { return beams_.size() * steps_; }
+  const LidarConfig& config() const { return config_; }
+
+ private:
+  LidarConfig config_;
+  const RayCaster& caster_;
+  double water_level_m_;
+  std::vector<LaserBeam> beams_;
+  std::size_t steps_;
+  Eigen::Isometry3d T_body_sensor_;
+};
+
+}  // namespace rivermap::sim

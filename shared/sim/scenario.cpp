@@ -1,0 +1,331 @@
+#include "shared/sim/scenario.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <initializer_list>
+
+#include "shared/core/input_error.hpp"
+#include "shared/geo/projection_json.hpp"
+#include "shared/io/atomic_file.hpp"
+
+#ifndef RIVERMAP_SCENARIO_DIR
+#define RIVERMAP_SCENARIO_DIR "shared/sim/scenarios"
+#endif
+
+namespace rivermap::sim {
+
+namespace {
+
+using nlohmann::json;
+
+// Field readers: absent keys keep the default; present keys must have the right type. Unknown keys are
+// errors, so a typo in a scenario file is reported instead of silently ignored.
+class Fields {
+ public:
+  Fields(const json& object, std::string where, std::initializer_list<const char*> allowed)
+      : object_(object), where_(std::move(where)) {
+    if (!object_.is_object()) throw InputError(where_ + ": expected an object");
+    for (const auto& [key, value] : object_.items()) {
+      bool known = false;
+      for (const char* name : allowed) known = known || key == name;
+      if (!known) throw InputError(where_ + ": unknown field '" + key + "'");
+    }
+  }
+  std::string at(const char* key) const { return where_ + "." + key; }
+  bool has(const char* key) const { return object_.contains(key); }
+  const json& raw(const char* key) const { return object_.at(key); }
+
+  void get(const char* key, double& out) const {
+    if (!has(key)) return;
+    if (!raw(key).is_number()) throw InputError(at(key) + ": expected a number");
+    out = raw(key).get<double>();
+  }
+  void get(const char* key, int& out) const {
+    if (!has(key)) return;
+    if (!raw(key).is_number_integer()) throw InputError(at(key) + ": expected an integer");
+    out = raw(key).get<int>();
+  }
+  void get(const char* key, unsigned& out) const {
+    if (!has(key)) return;
+    if (!raw(key).is_number_unsigned()) throw InputError(at(key) + ": expected a non-negative integer");
+    out = raw(key).get<unsigned>();
+  }
+  void get(const char* key, bool& out) const {
+    if (!has(key)) return;
+    if (!raw(key).is_boolean()) throw InputError(at(key) + ": expected true or false");
+    out = raw(key).get<bool>();
+  }
+  void get(const char* key, std::string& out) const {
+    if (!has(key)) return;
+    if (!raw(key).is_string()) throw InputError(at(key) + ": expected a string");
+    out = raw(key).get<std::string>();
+  }
+  void get(const char* key, Range& out) const {
+    if (!has(key)) return;
+    const json& v = raw(key);
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() ||
+        v[0].get<double>() > v[1].get<double>())
+      throw InputError(at(key) + ": expected [min, max] with min <= max");
+    out = {v[0].get<double>(), v[1].get<double>()};
+  }
+  void get(const char* key, Eigen::Vector3d& out) const {
+    if (!has(key)) return;
+    const json& v = raw(key);
+    if (!v.is_array() || v.size() != 3) throw InputError(at(key) + ": expected [x, y, z]");
+    for (int i = 0; i < 3; ++i) {
+      if (!v[static_cast<size_t>(i)].is_number()) throw InputError(at(key) + ": expected numbers");
+      out[i] = v[static_cast<size_t>(i)].get<double>();
+    }
+  }
+  template <typename T, typename Parse>
+  void getList(const char* key, std::vector<T>& out, Parse parse) const {
+    if (!has(key)) return;
+    if (!raw(key).is_array()) throw InputError(at(key) + ": expected a list");
+    out.clear();
+    for (size_t i = 0; i < raw(key).size(); ++i) out.push_back(parse(raw(key)[i], at(key) + "[" + std::to_string(i) + "]"));
+  }
+
+ private:
+  const json& object_;
+  std::string where_;
+};
+
+void requirePositive(double value, const std::string& where) {
+  if (!(value > 0.0)) throw InputError(where + ": must be positive, got " + std::to_string(value));
+}
+
+ReachConfig parseReach(const json& j, const std::string& where) {
+  const Fields f(j, where, {"name", "control_points_m", "joins", "width_m", "wall_height_m"});
+  ReachConfig r;
+  f.get("name", r.name);
+  f.get("joins", r.joins);
+  f.get("width_m", r.width_m);
+  f.get("wall_height_m", r.wall_height_m);
+  if (r.name.empty()) throw InputError(f.at("name") + ": required");
+  f.getList("control_points_m", r.control_points_m, [](const json& p, const std::string& w) {
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+      throw InputError(w + ": expected [x, y]");
+    return Eigen::Vector2d(p[0].get<double>(), p[1].get<double>());
+  });
+  if (r.control_points_m.size() < 2) throw InputError(f.at("control_points_m") + ": needs at least 2 points");
+  if (r.width_m[0] < 5.0) throw InputError(f.at("width_m") + ": a river narrower than 5 m is not navigable");
+  return r;
+}
+
+BridgeConfig parseBridge(const json& j, const std::string& where) {
+  const Fields f(j, where, {"reach", "s_m", "deck_width_m", "clearance_m", "river_piers"});
+  BridgeConfig b;
+  f.get("reach", b.reach);
+  f.get("s_m", b.s_m);
+  f.get("deck_width_m", b.deck_width_m);
+  f.get("clearance_m", b.clearance_m);
+  f.get("river_piers", b.river_piers);
+  requirePositive(b.deck_width_m, f.at("deck_width_m"));
+  requirePositive(b.clearance_m, f.at("clearance_m"));
+  return b;
+}
+
+ExpresswayConfig parseExpressway(const json& j, const std::string& where) {
+  const Fields f(j, where, {"reach", "s_begin_m", "s_end_m", "deck_width_m", "clearance_m", "pillar_spacing_m"});
+  ExpresswayConfig e;
+  f.get("reach", e.reach);
+  f.get("s_begin_m", e.s_begin_m);
+  f.get("s_end_m", e.s_end_m);
+  f.get("deck_width_m", e.deck_width_m);
+  f.get("clearance_m", e.clearance_m);
+  f.get("pillar_spacing_m", e.pillar_spacing_m);
+  if (e.s_end_m <= e.s_begin_m) throw InputError(f.at("s_end_m") + ": must be after s_begin_m");
+  requirePositive(e.pillar_spacing_m, f.at("pillar_spacing_m"));
+  return e;
+}
+
+SpanConfig parseSpan(const json& j, const std::string& where) {
+  const Fields f(j, where, {"reach", "s_begin_m", "s_end_m"});
+  SpanConfig s;
+  f.get("reach", s.reach);
+  f.get("s_begin_m", s.s_begin_m);
+  f.get("s_end_m", s.s_end_m);
+  if (s.s_end_m <= s.s_begin_m) throw InputError(f.at("s_end_m") + ": must be after s_begin_m");
+  return s;
+}
+
+WorldConfig parseWorld(const json& j, const std::string& where) {
+  const Fields f(j, where, {"reaches", "bridges", "expressways", "monotonous", "feature_spacing_m",
+                            "moored_boat_probability", "building_height_m", "building_length_m", "building_gap_m",
+                            "building_setback_m"});
+  WorldConfig w;
+  f.getList("reaches", w.reaches, parseReach);
+  f.getList("bridges", w.bridges, parseBridge);
+  f.getList("expressways", w.expressways, parseExpressway);
+  f.getList("monotonous", w.monotonous, parseSpan);
+  f.get("feature_spacing_m", w.feature_spacing_m);
+  f.get("moored_boat_probability", w.moored_boat_probability);
+  f.get("building_height_m", w.building_height_m);
+  f.get("building_length_m", w.building_length_m);
+  f.get("building_gap_m", w.building_gap_m);
+  f.get("building_setback_m", w.building_setback_m);
+  if (w.reaches.empty()) throw InputError(f.at("reaches") + ": at least one reach is required");
+  requirePositive(w.feature_spacing_m[0], f.at("feature_spacing_m"));
+  return w;
+}
+
+StopConfig parseStop(const json& j, const std::string& where) {
+  const Fields f(j, where, {"at_fraction", "duration_s", "turn_deg"});
+  StopConfig s;
+  f.get("at_fraction", s.at_fraction);
+  f.get("duration_s", s.duration_s);
+  f.get("turn_deg", s.turn_deg);
+  if (s.at_fraction <= 0.0 || s.at_fraction >= 1.0) throw InputError(f.at("at_fraction") + ": must be in (0, 1)");
+  requirePositive(s.duration_s, f.at("duration_s"));
+  return s;
+}
+
+RouteLeg parseLeg(const json& j, const std::string& where) {
+  const Fields f(j, where, {"reach", "from_s_m", "to_s_m"});
+  RouteLeg leg;
+  f.get("reach", leg.reach);
+  f.get("from_s_m", leg.from_s_m);
+  f.get("to_s_m", leg.to_s_m);
+  return leg;
+}
+
+PassConfig parsePass(const json& j, const std::string& where) {
+  const Fields f(j, where, {"name", "start_utc", "direction", "route", "water_level_m", "stops", "speed_kn",
+                            "lateral_wander_fraction", "moored_boats_moved_fraction",
+                            "moored_boats_removed_fraction"});
+  PassConfig p;
+  f.get("name", p.name);
+  f.get("start_utc", p.start_utc);
+  f.get("direction", p.direction);
+  f.getList("route", p.route, parseLeg);
+  f.get("water_level_m", p.water_level_m);
+  f.getList("stops", p.stops, parseStop);
+  f.get("speed_kn", p.speed_kn);
+  f.get("lateral_wander_fraction", p.lateral_wander_fraction);
+  f.get("moored_boats_moved_fraction", p.moored_boats_moved_fraction);
+  f.get("moored_boats_removed_fraction", p.moored_boats_removed_fraction);
+  if (p.name.empty()) throw InputError(f.at("name") + ": required");
+  if (p.route.empty()) throw InputError(f.at("route") + ": at least one leg is required");
+  requirePositive(p.speed_kn[0], f.at("speed_kn"));
+  return p;
+}
+
+Extrinsics parseExtrinsics(const json& j, const std::string& where) {
+  const Fields f(j, where, {"translation_m", "rpy_deg"});
+  Extrinsics e;
+  f.get("translation_m", e.translation_m);
+  f.get("rpy_deg", e.rpy_deg);
+  return e;
+}
+
+LidarConfig parseLidar(const json& j, const std::string& where) {
+  const Fields f(j, where, {"name", "model", "enabled", "T_body_sensor", "rate_hz", "azimuth_step_deg", "max_range_m",
+                            "min_range_m", "range_noise_m", "dropout_fraction", "spike_fraction",
+                            "mixed_pixel_probability", "water_return_probability", "water_return_max_range_m"});
+  LidarConfig l;
+  f.get("name", l.name);
+  f.get("model", l.model);
+  f.get("enabled", l.enabled);
+  if (f.has("T_body_sensor")) l.T_body_sensor = parseExtrinsics(f.raw("T_body_sensor"), f.at("T_body_sensor"));
+  f.get("rate_hz", l.rate_hz);
+  f.get("azimuth_step_deg", l.azimuth_step_deg);
+  f.get("max_range_m", l.max_range_m);
+  f.get("min_range_m", l.min_range_m);
+  f.get("range_noise_m", l.range_noise_m);
+  f.get("dropout_fraction", l.dropout_fraction);
+  f.get("spike_fraction", l.spike_fraction);
+  f.get("mixed_pixel_probability", l.mixed_pixel_probability);
+  f.get("water_return_probability", l.water_return_probability);
+  f.get("water_return_max_range_m", l.water_return_max_range_m);
+  if (l.model != "VLP-32C" && l.model != "VLP-16")
+    throw InputError(f.at("model") + ": unknown model '" + l.model + "' (VLP-32C or VLP-16)");
+  if (l.name.empty()) throw InputError(f.at("name") + ": required");
+  requirePositive(l.rate_hz, f.at("rate_hz"));
+  requirePositive(l.azimuth_step_deg, f.at("azimuth_step_deg"));
+  return l;
+}
+
+GnssConfig parseGnss(const json& j, const std::string& where) {
+  const Fields f(j, where, {"rate_hz", "T_body_antenna", "satellites", "fix_min_visible", "float_min_visible",
+                            "fix_sigma_horizontal_m", "fix_sigma_vertical_m", "float_sigma_horizontal_m",
+                            "float_sigma_vertical_m", "dgps_sigma_horizontal_m", "dgps_sigma_vertical_m",
+                            "correlation_time_s", "refix_delay_s", "wrong_fix_per_hour", "wrong_fix_offset_m",
+                            "wrong_fix_duration_s"});
+  GnssConfig g;
+  f.get("rate_hz", g.rate_hz);
+  if (f.has("T_body_antenna")) g.T_body_antenna = parseExtrinsics(f.raw("T_body_antenna"), f.at("T_body_antenna"));
+  f.get("satellites", g.satellites);
+  f.get("fix_min_visible", g.fix_min_visible);
+  f.get("float_min_visible", g.float_min_visible);
+  f.get("fix_sigma_horizontal_m", g.fix_sigma_horizontal_m);
+  f.get("fix_sigma_vertical_m", g.fix_sigma_vertical_m);
+  f.get("float_sigma_horizontal_m", g.float_sigma_horizontal_m);
+  f.get("float_sigma_vertical_m", g.float_sigma_vertical_m);
+  f.get("dgps_sigma_horizontal_m", g.dgps_sigma_horizontal_m);
+  f.get("dgps_sigma_vertical_m", g.dgps_sigma_vertical_m);
+  f.get("correlation_time_s", g.correlation_time_s);
+  f.get("refix_delay_s", g.refix_delay_s);
+  f.get("wrong_fix_per_hour", g.wrong_fix_per_hour);
+  f.get("wrong_fix_offset_m", g.wrong_fix_offset_m);
+  f.get("wrong_fix_duration_s", g.wrong_fix_duration_s);
+  requirePositive(g.rate_hz, f.at("rate_hz"));
+  requirePositive(g.correlation_time_s, f.at("correlation_time_s"));
+  if (g.satellites < 4 || g.float_min_visible > g.fix_min_visible || g.fix_min_visible > g.satellites)
+    throw InputError(f.at("satellites") + ": need 4 <= float_min_visible <= fix_min_visible <= satellites");
+  return g;
+}
+
+}  // namespace
+
+Eigen::Isometry3d Extrinsics::transform() const {
+  constexpr double kDeg = M_PI / 180.0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(rpy_deg.z() * kDeg, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy_deg.y() * kDeg, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy_deg.x() * kDeg, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = translation_m;
+  return T;
+}
+
+ScenarioConfig parseScenarioJson(const std::string& text, const std::string& where) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& error) {
+    throw InputError(where + ": not valid JSON: " + error.what());
+  }
+  const Fields f(root, where, {"name", "seed", "projection", "world", "passes", "lidars", "gnss", "description"});
+  ScenarioConfig s;
+  f.get("name", s.name);
+  f.get("seed", s.seed);
+  if (f.has("projection")) s.projection = geo::projectionSpecFromJson(f.raw("projection"), f.at("projection"));
+  if (!f.has("world")) throw InputError(f.at("world") + ": required");
+  s.world = parseWorld(f.raw("world"), f.at("world"));
+  f.getList("passes", s.passes, parsePass);
+  f.getList("lidars", s.lidars, parseLidar);
+  if (f.has("gnss")) s.gnss = parseGnss(f.raw("gnss"), f.at("gnss"));
+  if (s.passes.empty()) throw InputError(f.at("passes") + ": at least one pass is required");
+  for (const auto& pass : s.passes)
+    for (const auto& leg : pass.route) {
+      bool known = false;
+      for (const auto& reach : s.world.reaches) known = known || reach.name == leg.reach;
+      if (!known) throw InputError(where + ": pass '" + pass.name + "' routes through unknown reach '" + leg.reach + "'");
+    }
+  return s;
+}
+
+std::filesystem::path scenarioDirectory() { return RIVERMAP_SCENARIO_DIR; }
+
+ScenarioConfig loadScenario(const std::string& name_or_path) {
+  std::filesystem::path path(name_or_path);
+  if (!std::filesystem::exists(path) && path.extension().empty()) path = scenarioDirectory() / (name_or_path + ".json");
+  if (!std::filesystem::exists(path))
+    throw InputError("scenario '" + name_or_path + "': no such file, and no named scenario in " +
+                     scenarioDirectory().string());
+  ScenarioConfig scenario = parseScenarioJson(io::readFile(path), path.string());
+  if (scenario.name.empty()) scenario.name = path.stem().string();
+  return scenario;
+}
+
+}  // namespace rivermap::sim

@@ -1,0 +1,138 @@
+#pragma once
+// A scenario: the world, the passes, the sensors and the noise of one simulation, with defaults and units.
+// Loaded from JSON (docs/scenario-format.md); the named scenarios live in shared/sim/scenarios/.
+#include <Eigen/Geometry>
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "shared/geo/map_projection.hpp"
+
+namespace rivermap::sim {
+
+using Range = std::array<double, 2>;  ///< [min, max]
+
+struct ReachConfig {
+  std::string name;
+  std::vector<Eigen::Vector2d> control_points_m;  ///< map xy; a spline passes through them
+  std::string joins;           ///< reach whose centreline this one's first control point is snapped to
+  Range width_m{18.0, 30.0};   ///< river width, varies smoothly along the reach
+  Range wall_height_m{3.0, 4.0};  ///< revetment top above the survey water level
+};
+
+struct BridgeConfig {
+  std::string reach;
+  double s_m = 0.0;             ///< position of the deck centre along the reach
+  double deck_width_m = 12.0;   ///< along the river (8-40 m)
+  double clearance_m = 5.0;     ///< deck underside above the survey water level (4-6 m)
+  bool river_piers = true;      ///< piers in the water when the river is wide enough
+};
+
+struct ExpresswayConfig {
+  std::string reach;
+  double s_begin_m = 0.0, s_end_m = 0.0;
+  double deck_width_m = 16.0;
+  double clearance_m = 8.0;
+  double pillar_spacing_m = 30.0;
+};
+
+struct SpanConfig {
+  std::string reach;
+  double s_begin_m = 0.0, s_end_m = 0.0;
+};
+
+struct WorldConfig {
+  std::vector<ReachConfig> reaches;
+  std::vector<BridgeConfig> bridges;
+  std::vector<ExpresswayConfig> expressways;
+  std::vector<SpanConfig> monotonous;     ///< both banks featureless (>= 80 m for degeneracy tests)
+  Range feature_spacing_m{6.0, 40.0};     ///< bank feature spacing, drawn per 60 m stretch (density varies)
+  double moored_boat_probability = 0.15;  ///< chance that a feature slot is a moored boat
+  Range building_height_m{6.0, 45.0};
+  Range building_length_m{10.0, 35.0};
+  Range building_gap_m{0.0, 14.0};
+  Range building_setback_m{2.0, 10.0};    ///< from the wall to the facade
+};
+
+struct StopConfig {
+  double at_fraction = 0.5;  ///< of the route length
+  double duration_s = 10.0;
+  double turn_deg = 0.0;     ///< slow turn on the spot while stopped (and back)
+};
+
+struct RouteLeg {
+  std::string reach;
+  double from_s_m = 0.0, to_s_m = 0.0;  ///< to < from runs against the reach direction
+};
+
+struct PassConfig {
+  std::string name;                    ///< "survey", "navigation"
+  std::string start_utc;               ///< ISO 8601, e.g. "2023-05-12T03:00:00Z"
+  std::string direction;               ///< "upstream" / "downstream", recorded in the manifest
+  std::vector<RouteLeg> route;
+  double water_level_m = 0.0;          ///< map-frame height of the water surface
+  std::vector<StopConfig> stops;
+  Range speed_kn{4.6, 5.4};
+  double lateral_wander_fraction = 0.12;  ///< of the river width, amplitude of the side-to-side drift
+  double moored_boats_moved_fraction = 0.0;
+  double moored_boats_removed_fraction = 0.0;
+};
+
+struct Extrinsics {
+  Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy_deg = Eigen::Vector3d::Zero();  ///< roll, pitch, yaw (applied z-y-x)
+  Eigen::Isometry3d transform() const;
+};
+
+struct LidarConfig {
+  std::string name;            ///< folder name, e.g. "vlp32c"
+  std::string model;           ///< "VLP-32C" or "VLP-16"
+  bool enabled = true;
+  Extrinsics T_body_sensor;
+  double rate_hz = 10.0;
+  double azimuth_step_deg = 0.2;
+  double max_range_m = 200.0;
+  double min_range_m = 1.0;
+  double range_noise_m = 0.03;       ///< 1-sigma
+  double dropout_fraction = 0.01;    ///< returns lost at random
+  double spike_fraction = 0.001;     ///< returns at a random range along the beam
+  double mixed_pixel_probability = 0.3;  ///< at a range jump > 0.5 m, chance of a point between the two
+  double water_return_probability = 0.03;
+  double water_return_max_range_m = 12.0;
+};
+
+struct GnssConfig {
+  double rate_hz = 5.0;
+  Extrinsics T_body_antenna;
+  int satellites = 24;                 ///< constellation size (GPS, QZSS, Galileo, BeiDou in view)
+  int fix_min_visible = 11;            ///< at or above: RTK FIX possible
+  int float_min_visible = 7;           ///< at or above: FLOAT; below: DGPS down to 5, then no solution
+  double fix_sigma_horizontal_m = 0.021;  ///< per axis (RMSE_xy = sqrt(2) sigma ~ 3 cm, as PPP-RTK)
+  double fix_sigma_vertical_m = 0.07;
+  double float_sigma_horizontal_m = 0.25, float_sigma_vertical_m = 0.45;
+  double dgps_sigma_horizontal_m = 0.7, dgps_sigma_vertical_m = 1.2;
+  double correlation_time_s = 1.0;     ///< first-order Gauss-Markov noise
+  double refix_delay_s = 4.0;          ///< continuous good sky needed before FIX again
+  double wrong_fix_per_hour = 4.0;     ///< rate of wrong-FIX jumps in open sky
+  Range wrong_fix_offset_m{0.3, 1.2};
+  Range wrong_fix_duration_s{2.0, 6.0};
+};
+
+struct ScenarioConfig {
+  std::string name;
+  unsigned seed = 1;
+  geo::ProjectionSpec projection;
+  WorldConfig world;
+  std::vector<PassConfig> passes;
+  std::vector<LidarConfig> lidars;
+  GnssConfig gnss;
+};
+
+/// Loads a scenario by name ("tiny", "demo": files in the scenario folder) or by path to a JSON file.
+/// Throws InputError naming the file and the offending field.
+ScenarioConfig loadScenario(const std::string& name_or_path);
+ScenarioConfig parseScenarioJson(const std::string& text, const std::string& where);
+std::filesystem::path scenarioDirectory();
+
+}  // namespace rivermap::sim

@@ -1,0 +1,100 @@
+// rivermap-sim: generates the passes of a simulated urban river into dataset folders and prints a summary.
+#include <malloc.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "shared/core/input_error.hpp"
+#include "shared/sim/pass_generator.hpp"
+#include "shared/sim/scenario.hpp"
+#include "shared/sim/world_builder.hpp"
+#include "shared/sim/world_json.hpp"
+#include "shared/sim/world_summary.hpp"
+
+namespace {
+
+void printPassSummary(const rivermap::sim::PassSummary& s) {
+  std::printf("\npass %-12s %s\n", s.pass.c_str(), s.folder.string().c_str());
+  std::printf("  duration %.1f s, distance %.1f m\n", s.duration_s, s.distance_m);
+  for (const auto& [name, lidar] : s.lidars)
+    std::printf("  lidar %-8s %6zu frames, %7.0f points/frame, %.1f ms/frame ray casting (%.2f Mrays/s)\n", name.c_str(),
+                lidar.frames, lidar.mean_points, lidar.frames ? 1e3 * lidar.render_seconds / static_cast<double>(lidar.frames) : 0.0,
+                lidar.render_seconds > 0 ? 1e-6 * static_cast<double>(lidar.rays) / lidar.render_seconds : 0.0);
+  std::size_t epochs = 0;
+  for (const auto& [kind, count] : s.gnss_epochs) epochs += count;
+  std::printf("  gnss %zu epochs:", epochs);
+  for (const auto& [kind, count] : s.gnss_epochs)
+    std::printf(" %s %.1f%%", kind.c_str(), 100.0 * static_cast<double>(count) / static_cast<double>(std::max<std::size_t>(1, epochs)));
+  std::printf(" (wrong fix %zu epochs)\n", s.wrong_fix_epochs);
+  std::printf("  sections:");
+  for (const char* kind : {"open_sky", "short_cover", "long_cover", "monotonous_wall"})
+    std::printf(" %s %.0f m", kind, s.section_length_m.at(kind));
+  std::printf("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Sweeps are large and rendered by the thousand: keep freed blocks in the heap instead of unmapping them.
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+
+  CLI::App app{
+      "rivermap-sim: simulate an urban river (revetments, bridges, an expressway, buildings, water, tide) with a\n"
+      "boat carrying a horizontal VLP-32C, a diagonal VLP-16 and an RTK GNSS receiver, and write each pass as a\n"
+      "dataset folder (docs/dataset-format.md): PCD sweeps, an NMEA log, TUM ground truth, section labels.\n"
+      "Runs are reproducible: the same scenario and seed give the same files."};
+  std::string scenario_name = "demo", out_dir, only_pass;
+  int threads = 2;
+  double duration_s = 0.0;
+  bool no_lidar = false, describe = false;
+  long long seed = -1;
+  app.add_option("-s,--scenario", scenario_name, "named scenario (tiny, demo) or a scenario JSON file")->capture_default_str();
+  app.add_option("-o,--out", out_dir, "output folder (default: out/<scenario>); passes become sub-folders");
+  app.add_option("-p,--pass", only_pass, "generate only this pass (default: all passes of the scenario)");
+  app.add_option("-j,--threads", threads, "threads rendering LiDAR sweeps")->capture_default_str()->check(CLI::Range(1, 64));
+  app.add_option("--duration", duration_s, "cut every pass after this many seconds (0: whole pass)")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "override the scenario's seed")->check(CLI::NonNegativeNumber);
+  app.add_flag("--no-lidar", no_lidar, "skip the LiDAR sweeps (GNSS, ground truth and labels only)");
+  app.add_flag("--describe", describe, "print the world (reaches, bridges, expressway, monotonous banks) and exit");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    rivermap::sim::ScenarioConfig scenario = rivermap::sim::loadScenario(scenario_name);
+    if (seed >= 0) scenario.seed = static_cast<unsigned>(seed);
+    const rivermap::sim::World world = rivermap::sim::buildWorld(scenario);
+    std::printf("%s", rivermap::sim::describeWorld(scenario, world).c_str());
+    if (describe) return 0;
+    const std::filesystem::path folder = out_dir.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(out_dir);
+    std::filesystem::create_directories(folder);
+    std::vector<std::string> pass_names;
+    for (const auto& pass : scenario.passes) pass_names.push_back(pass.name);
+    rivermap::sim::writeWorldJson(folder / "world.json", world, pass_names);
+
+    rivermap::sim::GenerateOptions options;
+    options.threads = threads;
+    options.write_lidar = !no_lidar;
+    options.max_duration_s = duration_s;
+    options.progress = [](const std::string& stage, double fraction) {
+      std::fprintf(stderr, "\r  %-16s %5.1f%%", stage.c_str(), 100.0 * fraction);
+      if (fraction >= 1.0) std::fprintf(stderr, "\n");
+    };
+    bool found = only_pass.empty();
+    for (std::size_t i = 0; i < scenario.passes.size(); ++i) {
+      if (!only_pass.empty() && scenario.passes[i].name != only_pass) continue;
+      found = true;
+      std::fprintf(stderr, "generating pass '%s'\n", scenario.passes[i].name.c_str());
+      printPassSummary(rivermap::sim::generatePass(scenario, world, i, folder, options));
+    }
+    if (!found) throw rivermap::InputError("--pass: scenario '" + scenario.name + "' has no pass '" + only_pass + "'");
+    return 0;
+  } catch (const rivermap::InputError& error) {
+    std::fprintf(stderr, "rivermap-sim: %s\n", error.what());
+    return 1;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "rivermap-sim: failed: %s\n", error.what());
+    return 1;
+  }
+}

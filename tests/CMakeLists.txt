@@ -16,6 +16,7 @@ function(rivermap_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+add_subdirectory(idl)
 add_subdirectory(io)
 add_subdirectory(geo)
 add_subdirectory(nmea)

@@ -27,7 +27,9 @@ void writeFrameIndex(const std::filesystem::path& path, const std::vector<FrameE
 std::vector<FrameEntry> readFrameIndex(const std::filesystem::path& path) {
   std::istringstream in(io::readFile(path));
   std::string line;
-  if (!std::getline(in, line) || line.rfind(kHeader, 0) != 0)
+  const bool has_header = static_cast<bool>(std::getline(in, line));
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (!has_header || line != kHeader)
     throw InputError(path.string() + ":1: expected header '" + kHeader + "'");
   std::vector<FrameEntry> frames;
   for (size_t number = 2; std::getline(in, line); ++number) {
@@ -40,7 +42,7 @@ std::vector<FrameEntry> readFrameIndex(const std::filesystem::path& path) {
     f.stamp_s = io::parseDouble(fields[1], where, "stamp_s");
     f.file = std::string(fields[2]);
     f.points = static_cast<size_t>(io::parseInteger(fields[3], where, "points"));
-    if (f.file.empty() || f.file.find("..") != std::string::npos)
+    if (f.file.empty() || f.file.find('/') != std::string::npos || f.file.find("..") != std::string::npos)
       throw InputError(where + ": field file: '" + f.file + "' is not a plain file name");
     if (!frames.empty() && f.stamp_s <= frames.back().stamp_s)
       throw InputError(where + ": field stamp_s: " + std::string(fields[1]) + " does not increase");

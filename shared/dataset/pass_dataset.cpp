@@ -28,6 +28,10 @@ PassDataset PassDataset::open(const std::filesystem::path& folder) {
   }
   requireFile(folder / d.manifest_.gnss.log, "GNSS log");
   if (!d.manifest_.labels.empty()) requireFile(folder / d.manifest_.labels, "section labels");
+  if (!d.manifest_.gnss.ground_truth.empty()) requireFile(folder / d.manifest_.gnss.ground_truth, "antenna ground truth");
+  if (!d.manifest_.body_ground_truth.empty()) requireFile(folder / d.manifest_.body_ground_truth, "body ground truth");
+  if (!d.manifest_.gnss_truth.empty()) requireFile(folder / d.manifest_.gnss_truth, "GNSS epoch truth");
+  if (!d.manifest_.world.empty()) requireFile(folder / d.manifest_.world, "world description");
   return d;
 }
 

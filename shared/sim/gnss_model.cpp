@@ -18,6 +18,7 @@ KindSigma sigmaOf(const GnssConfig& c, nmea::SolutionKind kind) {
   switch (kind) {
     case nmea::SolutionKind::kRtkFixed: return {c.fix_sigma_horizontal_m, c.fix_sigma_vertical_m};
     case nmea::SolutionKind::kRtkFloat: return {c.float_sigma_horizontal_m, c.float_sigma_vertical_m};
+    case nmea::SolutionKind::kSingle: return {2.0 * c.dgps_sigma_horizontal_m, 2.0 * c.dgps_sigma_vertical_m};
     default: return {c.dgps_sigma_horizontal_m, c.dgps_sigma_vertical_m};
   }
 }
@@ -68,7 +69,9 @@ void GnssModel::run(const BoatTrajectory& boat, std::vector<nmea::GnssFix>& fixe
   fixes.clear();
   truth.clear();
   // Epochs on whole multiples of the period, as receivers output them.
-  for (double t = std::ceil(boat.startStamp() * config_.rate_hz) / config_.rate_hz; t <= boat.endStamp(); t += dt) {
+  const double first_epoch = std::ceil(boat.startStamp() * config_.rate_hz);
+  for (double k = first_epoch; k / config_.rate_hz <= boat.endStamp(); k += 1.0) {
+    const double t = k / config_.rate_hz;
     const Eigen::Isometry3d T_map_body = boat.T_map_body(t);
     GnssEpochTruth epoch;
     epoch.stamp_s = t;
@@ -79,7 +82,8 @@ void GnssModel::run(const BoatTrajectory& boat, std::vector<nmea::GnssFix>& fixe
     nmea::SolutionKind kind = nmea::SolutionKind::kNone;
     if (n >= config_.fix_min_visible) kind = nmea::SolutionKind::kRtkFixed;
     else if (n >= config_.float_min_visible) kind = nmea::SolutionKind::kRtkFloat;
-    else if (n >= 5) kind = nmea::SolutionKind::kDgps;
+    else if (n >= 6) kind = nmea::SolutionKind::kDgps;
+    else if (n >= 4) kind = nmea::SolutionKind::kSingle;
     good_sky_s = kind == nmea::SolutionKind::kRtkFixed ? good_sky_s + dt : 0.0;
     if (kind == nmea::SolutionKind::kRtkFixed && good_sky_s < config_.refix_delay_s) kind = nmea::SolutionKind::kRtkFloat;
 

@@ -124,9 +124,11 @@ Trajectory sampleTrajectory(const BoatTrajectory& boat, const std::vector<double
   return out;
 }
 
+// first + i * period, not repeated addition: stamps stay on the grid over long passes.
 std::vector<double> regularStamps(double first, double last, double period) {
   std::vector<double> stamps;
-  for (double t = first; t <= last + 1e-9; t += period) stamps.push_back(t);
+  for (std::size_t i = 0; first + static_cast<double>(i) * period <= last + 1e-9; ++i)
+    stamps.push_back(first + static_cast<double>(i) * period);
   return stamps;
 }
 

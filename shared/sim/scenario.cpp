@@ -270,8 +270,8 @@ GnssConfig parseGnss(const json& j, const std::string& where) {
   f.get("wrong_fix_duration_s", g.wrong_fix_duration_s);
   requirePositive(g.rate_hz, f.at("rate_hz"));
   requirePositive(g.correlation_time_s, f.at("correlation_time_s"));
-  if (g.satellites < 4 || g.float_min_visible > g.fix_min_visible || g.fix_min_visible > g.satellites)
-    throw InputError(f.at("satellites") + ": need 4 <= float_min_visible <= fix_min_visible <= satellites");
+  if (g.float_min_visible < 6 || g.float_min_visible > g.fix_min_visible || g.fix_min_visible > g.satellites)
+    throw InputError(f.at("satellites") + ": need 6 <= float_min_visible <= fix_min_visible <= satellites");
   return g;
 }
 
@@ -306,6 +306,21 @@ ScenarioConfig parseScenarioJson(const std::string& text, const std::string& whe
   f.getList("lidars", s.lidars, parseLidar);
   if (f.has("gnss")) s.gnss = parseGnss(f.raw("gnss"), f.at("gnss"));
   if (s.passes.empty()) throw InputError(f.at("passes") + ": at least one pass is required");
+  if (s.passes.size() > 32) throw InputError(f.at("passes") + ": at most 32 passes (one bit each in the world's pass masks)");
+  const auto requireUnique = [&](const std::vector<std::string>& names, const std::string& what) {
+    for (size_t i = 0; i < names.size(); ++i)
+      for (size_t j = i + 1; j < names.size(); ++j)
+        if (names[i] == names[j]) throw InputError(where + ": two " + what + " are named '" + names[i] + "'");
+  };
+  std::vector<std::string> names;
+  for (const auto& p : s.passes) names.push_back(p.name);
+  requireUnique(names, "passes");
+  names.clear();
+  for (const auto& l : s.lidars) names.push_back(l.name);
+  requireUnique(names, "lidars");
+  names.clear();
+  for (const auto& r : s.world.reaches) names.push_back(r.name);
+  requireUnique(names, "reaches");
   for (const auto& pass : s.passes)
     for (const auto& leg : pass.route) {
       bool known = false;

@@ -107,7 +107,7 @@ struct GnssConfig {
   Extrinsics T_body_antenna;
   int satellites = 24;                 ///< constellation size (GPS, QZSS, Galileo, BeiDou in view)
   int fix_min_visible = 11;            ///< at or above: RTK FIX possible
-  int float_min_visible = 7;           ///< at or above: FLOAT; below: DGPS down to 5, then no solution
+  int float_min_visible = 7;           ///< at or above: FLOAT; below: DGPS down to 6, single down to 4, then none
   double fix_sigma_horizontal_m = 0.021;  ///< per axis (RMSE_xy = sqrt(2) sigma ~ 3 cm, as PPP-RTK)
   double fix_sigma_vertical_m = 0.07;
   double float_sigma_horizontal_m = 0.25, float_sigma_vertical_m = 0.45;

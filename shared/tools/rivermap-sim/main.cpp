@@ -1,5 +1,6 @@
 // rivermap-sim: generates the passes of a simulated urban river into dataset folders and prints a summary.
 #include <malloc.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -77,9 +78,18 @@ int main(int argc, char** argv) {
     options.threads = threads;
     options.write_lidar = !no_lidar;
     options.max_duration_s = duration_s;
-    options.progress = [](const std::string& stage, double fraction) {
-      std::fprintf(stderr, "\r  %-16s %5.1f%%", stage.c_str(), 100.0 * fraction);
-      if (fraction >= 1.0) std::fprintf(stderr, "\n");
+    // On a terminal the progress line is redrawn in place; in a log, one line per 10 % and per stage.
+    const bool terminal = ::isatty(STDERR_FILENO) != 0;
+    options.progress = [terminal, last_stage = std::string(), last_decile = -1](const std::string& stage,
+                                                                              double fraction) mutable {
+      const int decile = static_cast<int>(fraction * 10.0);
+      if (terminal) {
+        std::fprintf(stderr, "\r  %-16s %5.1f%%%s", stage.c_str(), 100.0 * fraction, fraction >= 1.0 ? "\n" : "");
+      } else if (stage != last_stage || decile != last_decile) {
+        std::fprintf(stderr, "  %-16s %3d%%\n", stage.c_str(), 10 * decile);
+      }
+      last_stage = stage;
+      last_decile = decile;
     };
     bool found = only_pass.empty();
     for (std::size_t i = 0; i < scenario.passes.size(); ++i) {

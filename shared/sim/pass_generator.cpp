@@ -34,6 +34,13 @@ std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b) {
   return x ^ (x >> 29);
 }
 
+// FNV-1a: a name hash that is the same in every standard library (std::hash is not).
+std::uint64_t stableHash(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+
 std::string frameFileName(std::size_t index) {
   char name[32];
   std::snprintf(name, sizeof(name), "%06zu.pcd", index);
@@ -217,7 +224,7 @@ PassSummary generatePass(const ScenarioConfig& scenario, const World& world, std
       if (options.write_lidar) {
         const LidarModel model(lidar, caster, pass.water_level_m);
         RenderedLidar rendered = renderLidar(model, boat, stamps, dir / entry.frames_dir,
-                                             mixSeed(pass_seed, std::hash<std::string>{}(lidar.name)), options);
+                                             mixSeed(pass_seed, stableHash(lidar.name)), options);
         dataset::writeFrameIndex(dir / entry.frames_dir / "frames.csv", rendered.frames);
         summary.lidars[lidar.name] = rendered.summary;
       } else {

@@ -116,9 +116,15 @@ BoatTrajectory BoatTrajectory::generate(const Route& route, const PassConfig& pa
     }
     const double half_width = 0.5 * route.widthAt(s);
     const double amplitude = pass.lateral_wander_fraction * 2.0 * half_width;
-    const double lateral = amplitude * wander(s);
     const double lateral_slope = amplitude * (wander(s + 0.5) - wander(s - 0.5));
-    const Eigen::Vector2d xy = route.path.pointAt(s) + lateral * route.path.normalAt(s);
+    const auto body_xy = [&](double at) {
+      return Eigen::Vector2d(route.path.pointAt(at) + pass.lateral_wander_fraction * route.widthAt(at) * wander(at) *
+                                                          route.path.normalAt(at));
+    };
+    const Eigen::Vector2d xy = body_xy(s);
+    // Metres over ground per metre of route: the wander and bends stretch the path, and v is the boat's speed.
+    const double s_a = std::max(0.0, s - 0.5), s_b = std::min(length, s + 0.5);
+    const double stretch = s_b - s_a > 1e-6 ? (body_xy(s_b) - body_xy(s_a)).norm() / (s_b - s_a) : 1.0;
     const double yaw = route.path.headingAt(s) + std::atan(lateral_slope) + yaw_wiggle(t) + turn_rad;
 
     BoatSample sample;
@@ -130,7 +136,7 @@ BoatTrajectory BoatTrajectory::generate(const Route& route, const PassConfig& pa
     sample.travelled_m = s;
     sample.speed_mps = v;
     trajectory.samples_.push_back(sample);
-    s += v * dt;
+    s += v * dt / std::max(stretch, 0.1);
     t += dt;
   }
   return trajectory;

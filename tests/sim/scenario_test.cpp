@@ -1,0 +1,94 @@
+// Scenario parsing: the named scenarios load, and every kind of mistake is an InputError naming the field.
+#include "shared/sim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include "tests/sim/sim_test_util.hpp"
+
+namespace rivermap::sim {
+namespace {
+
+using test::errorOf;
+
+// A minimal valid scenario with a placeholder for mistakes.
+std::string scenarioWith(const std::string& pass_extra, const std::string& root_extra = "",
+                         const std::string& reach = R"({"name": "main", "control_points_m": [[0, 0], [100, 0]]})",
+                         const std::string& leg_reach = "main") {
+  return R"({"name": "t", )" + root_extra + R"("world": {"reaches": [)" + reach + R"(]},
+    "passes": [{"name": "survey", "start_utc": "2023-05-12T03:00:00Z", )" + pass_extra +
+         R"("route": [{"reach": ")" + leg_reach + R"(", "from_s_m": 1, "to_s_m": 90}]}],
+    "lidars": [{"name": "vlp32c", "model": "VLP-32C"}]})";
+}
+
+TEST(sim_scenario, NamedScenariosLoad) {
+  const ScenarioConfig tiny = loadScenario("tiny");
+  EXPECT_EQ(tiny.name, "tiny");
+  EXPECT_EQ(tiny.seed, 7u);
+  ASSERT_EQ(tiny.passes.size(), 2u);
+  EXPECT_EQ(tiny.passes[1].name, "navigation");
+  EXPECT_DOUBLE_EQ(tiny.passes[1].water_level_m, 0.3);
+  ASSERT_EQ(tiny.lidars.size(), 2u);
+  EXPECT_EQ(tiny.lidars[1].model, "VLP-16");
+  EXPECT_DOUBLE_EQ(tiny.lidars[1].T_body_sensor.rpy_deg.y(), 45.0);
+  EXPECT_DOUBLE_EQ(tiny.gnss.T_body_antenna.translation_m.z(), 2.4);
+  EXPECT_DOUBLE_EQ(tiny.gnss.fix_sigma_horizontal_m, 0.021);  // default
+  const ScenarioConfig demo = loadScenario("demo");
+  EXPECT_EQ(demo.world.reaches.size(), 2u);
+  EXPECT_EQ(demo.world.reaches[1].joins, "main");
+  EXPECT_EQ(demo.world.bridges.size(), 5u);
+  // The minimal text is valid (so the mistakes below are the only problem).
+  EXPECT_NO_THROW(parseScenarioJson(scenarioWith(""), "t.json"));
+}
+
+TEST(sim_scenario, UnknownFieldIsNamed) {
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("sped_kn": [4, 5], )"), "t.json"); }), "sped_kn");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith("", R"("colour": 1, )"), "t.json"); }), "colour");
+  const std::string error = errorOf([] { parseScenarioJson(scenarioWith(R"("sped_kn": [4, 5], )"), "t.json"); });
+  EXPECT_CONTAINS(error, "t.json");
+  EXPECT_CONTAINS(error, "passes[0]");
+}
+
+TEST(sim_scenario, WrongTypeIsNamed) {
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith("", R"("seed": "seven", )"), "t.json"); }), "seed");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("water_level_m": "high", )"), "t.json"); }),
+                  "passes[0].water_level_m");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("speed_kn": [6, 4], )"), "t.json"); }), "speed_kn");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("stops": {"at_fraction": 0.5}, )"), "t.json"); }),
+                  "stops");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson("{\"world\": [1, 2", "t.json"); }), "t.json");
+}
+
+TEST(sim_scenario, MissingRequiredFieldsAreNamed) {
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(R"({"passes": []})", "t.json"); }), "world");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith("", "", R"({"control_points_m": [[0, 0], [100, 0]]})"), "t.json"); }),
+                  "reaches[0].name");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith("", "", R"({"name": "main"})"), "t.json"); }),
+                  "control_points_m");
+  std::string no_pass_name = scenarioWith("");
+  no_pass_name.replace(no_pass_name.find(R"("name": "survey", )"), std::string(R"("name": "survey", )").size(), "");
+  EXPECT_CONTAINS(errorOf([&] { parseScenarioJson(no_pass_name, "t.json"); }), "passes[0].name");
+  std::string no_lidar_model = scenarioWith("");
+  no_lidar_model.replace(no_lidar_model.find(R"(, "model": "VLP-32C")"), std::string(R"(, "model": "VLP-32C")").size(), "");
+  EXPECT_CONTAINS(errorOf([&] { parseScenarioJson(no_lidar_model, "t.json"); }), "lidars[0].model");
+  std::string no_route = scenarioWith("");
+  no_route.replace(no_route.find(R"("route")"), std::string(R"("route")").size(), R"("ignored_route")");
+  EXPECT_CONTAINS(errorOf([&] { parseScenarioJson(no_route, "t.json"); }), "ignored_route");
+}
+
+TEST(sim_scenario, UnknownReachInARouteIsNamed) {
+  const std::string error = errorOf([] { parseScenarioJson(scenarioWith("", "", R"({"name": "main", "control_points_m": [[0, 0], [100, 0]]})", "canal"), "t.json"); });
+  EXPECT_CONTAINS(error, "canal");
+  EXPECT_CONTAINS(error, "route");
+  EXPECT_CONTAINS(error, "survey");
+}
+
+TEST(sim_scenario, MissingScenarioIsAnInputError) {
+  const std::string error = errorOf([] { loadScenario("nonexistent"); });
+  EXPECT_CONTAINS(error, "nonexistent");
+  EXPECT_EQ(error.find("(no InputError)"), std::string::npos);
+  EXPECT_EQ(error.find("(not an InputError)"), std::string::npos);
+  EXPECT_CONTAINS(errorOf([] { loadScenario("/no/such/dir/scenario.json"); }), "/no/such/dir/scenario.json");
+}
+
+}  // namespace
+}  // namespace rivermap::sim

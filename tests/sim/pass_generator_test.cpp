@@ -1,0 +1,203 @@
+// One short pass generation (tiny survey, 3 s, LiDAR on) read back through the dataset reader, the PCD, NMEA,
+// TUM and CSV readers; and failures that must leave no partial folder.
+#include "shared/sim/pass_generator.hpp"
+
+#include <gtest/gtest.h>
+
+#include "shared/dataset/pass_dataset.hpp"
+#include "shared/io/tum_trajectory.hpp"
+#include "shared/nmea/nmea_log.hpp"
+#include "shared/sim/world_builder.hpp"
+#include "shared/sim/world_json.hpp"
+#include "tests/sim/sim_test_util.hpp"
+
+namespace rivermap::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> entriesWith(const fs::path& dir, const std::string& part) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(part) != std::string::npos) out.push_back(e.path().string());
+  return out;
+}
+
+class sim_pass_generator : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("rivermap_sim_pass_generator_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    scenario_ = new ScenarioConfig(loadScenario("tiny"));
+    world_ = new World(buildWorld(*scenario_));
+    writeWorldJson(root_ / "world.json", *world_, {"survey", "navigation"});
+    GenerateOptions options;
+    options.max_duration_s = 3.0;
+    options.threads = 2;
+    summary_ = new PassSummary(generatePass(*scenario_, *world_, 0, root_, options));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(root_);
+    delete summary_;
+    delete world_;
+    delete scenario_;
+  }
+  static fs::path pass() { return root_ / "survey"; }
+  static double start() { return parseUtc(scenario_->passes[0].start_utc, "test"); }
+
+  static inline fs::path root_;
+  static inline ScenarioConfig* scenario_ = nullptr;
+  static inline World* world_ = nullptr;
+  static inline PassSummary* summary_ = nullptr;
+};
+
+TEST_F(sim_pass_generator, FolderIsCompleteAndNoPartialFolderRemains) {
+  EXPECT_TRUE(entriesWith(root_, ".partial-").empty());
+  EXPECT_EQ(summary_->folder, pass());
+  const dataset::PassDataset d = dataset::PassDataset::open(pass());
+  const dataset::PassManifest& m = d.manifest();
+  EXPECT_EQ(m.scenario, "tiny");
+  EXPECT_EQ(m.pass, "survey");
+  EXPECT_EQ(m.direction, "upstream");
+  EXPECT_DOUBLE_EQ(m.start_stamp_s, start());
+  EXPECT_NEAR(m.end_stamp_s, start() + 3.0, 1e-6);
+  EXPECT_DOUBLE_EQ(m.water_level_m, 0.0);
+  ASSERT_EQ(m.lidars.size(), 2u);
+  EXPECT_NEAR((m.lidars[0].T_body_sensor.translation() - Eigen::Vector3d(0, 0, 1.8)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((m.leverArmAntennaToLidar_m("vlp16") - Eigen::Vector3d(1.4, -0.3, -0.8)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(summary_->duration_s, 3.0, 1e-6);
+  EXPECT_NEAR(summary_->distance_m, 3.0 * 2.57, 0.5);  // ~5 kn
+}
+
+TEST_F(sim_pass_generator, FramesMatchTheirIndexAndTheSensor) {
+  const dataset::PassDataset d = dataset::PassDataset::open(pass());
+  for (const auto& [name, rings] : {std::pair{std::string("vlp32c"), 32}, std::pair{std::string("vlp16"), 16}}) {
+    const auto& frames = d.frames(name);
+    ASSERT_EQ(frames.size(), 30u) << name << ": 3 s at 10 Hz";
+    size_t pcd_files = 0;
+    for (const auto& e : fs::directory_iterator(pass() / d.manifest().lidar(name).frames_dir))
+      pcd_files += e.path().extension() == ".pcd" ? 1 : 0;
+    EXPECT_EQ(pcd_files, frames.size()) << name;
+    io::LidarCloud cloud;
+    for (size_t i = 0; i < frames.size(); ++i) {
+      EXPECT_NEAR(frames[i].stamp_s, start() + 0.1 * static_cast<double>(i), 1e-6);
+      d.loadFrame(name, i, cloud);
+      ASSERT_EQ(cloud.size(), frames[i].points) << name << " frame " << i;
+      ASSERT_GT(cloud.size(), 1000u);
+      for (const auto& p : cloud) {
+        ASSERT_LT(p.ring, rings);
+        ASSERT_GE(p.t, 0.0f);
+        ASSERT_LT(p.t, 0.1f);
+      }
+    }
+    const Trajectory gt = d.lidarGroundTruth(name);
+    ASSERT_EQ(gt.size(), frames.size());
+    for (size_t i = 0; i < gt.size(); ++i) EXPECT_NEAR(gt[i].stamp_s, frames[i].stamp_s, 1e-6);
+  }
+}
+
+TEST_F(sim_pass_generator, PointsLieOnTheTrueSurfaces) {
+  // Each point, moved into the map with the body ground truth at its own firing time, should lie on a box of
+  // the survey pass or on the water.
+  const dataset::PassDataset d = dataset::PassDataset::open(pass());
+  const Trajectory body = io::readTum(pass() / d.manifest().body_ground_truth);
+  ASSERT_GT(body.size(), 290u);
+  const auto bodyAt = [&](double t) {
+    size_t i = 0;
+    while (i + 2 < body.size() && body[i + 1].stamp_s <= t) ++i;
+    const double u = (t - body[i].stamp_s) / (body[i + 1].stamp_s - body[i].stamp_s);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = (1 - u) * body[i].T_map_frame.translation() + u * body[i + 1].T_map_frame.translation();
+    T.linear() = Eigen::Quaterniond(body[i].T_map_frame.linear())
+                     .slerp(u, Eigen::Quaterniond(body[i + 1].T_map_frame.linear()))
+                     .toRotationMatrix();
+    return T;
+  };
+  std::vector<Box> boxes;
+  for (const auto& b : world_->boxes)
+    if (b.passes & 1u) boxes.push_back(b);
+  for (const std::string name : {"vlp32c", "vlp16"}) {
+    const Eigen::Isometry3d T_body_sensor = d.manifest().lidar(name).T_body_sensor;
+    io::LidarCloud cloud;
+    size_t near = 0, total = 0;
+    for (size_t frame : {0u, 29u}) {
+      d.loadFrame(name, frame, cloud);
+      const double stamp = d.frames(name)[frame].stamp_s;
+      for (size_t k = 0; k < cloud.size(); k += 15) {
+        const auto& p = cloud[k];
+        const Eigen::Vector3d q = bodyAt(stamp + p.t) * T_body_sensor * Eigen::Vector3d(p.x, p.y, p.z);
+        double best = std::abs(q.z() - d.manifest().water_level_m);
+        for (const auto& b : boxes) best = std::min(best, distanceToBoxSurface_m(b, q));
+        near += best < 0.15 ? 1 : 0;
+        ++total;
+      }
+    }
+    const double fraction = static_cast<double>(near) / static_cast<double>(total);
+    std::printf("%s: %.4f of %zu sampled points within 0.15 m of a true surface\n", name.c_str(), fraction, total);
+    EXPECT_GT(fraction, 0.95) << name;  // the rest: mixed pixels at edges, spikes
+  }
+}
+
+TEST_F(sim_pass_generator, NmeaReadBackMatchesTheTruthFiles) {
+  const dataset::PassDataset d = dataset::PassDataset::open(pass());
+  const std::vector<nmea::GnssFix> fixes = nmea::readNmeaLog(pass() / d.manifest().gnss.log);
+  const Trajectory antenna = io::readTum(pass() / d.manifest().gnss.ground_truth);
+  const auto epochs = test::readLines((pass() / d.manifest().gnss_truth).string(), true);
+  ASSERT_EQ(fixes.size(), 16u) << "epochs at 0, 0.2, ..., 3.0 s";
+  ASSERT_EQ(antenna.size(), fixes.size());
+  ASSERT_EQ(epochs.size(), fixes.size());
+  const geo::MapProjection projection(d.manifest().projection);
+  size_t with_position = 0;
+  for (size_t i = 0; i < fixes.size(); ++i) {
+    const auto f = test::splitCsv(epochs[i]);
+    ASSERT_EQ(f.size(), 8u);
+    EXPECT_NEAR(fixes[i].stamp_s, start() + 0.2 * static_cast<double>(i), 1e-3);
+    EXPECT_NEAR(std::stod(f[0]), fixes[i].stamp_s, 1e-3);
+    EXPECT_NEAR(antenna[i].stamp_s, fixes[i].stamp_s, 1e-6);
+    EXPECT_EQ(std::string(nmea::toString(fixes[i].kind)), f[1]) << "epoch " << i;
+    if (!fixes[i].hasPosition()) continue;
+    ++with_position;
+    const Eigen::Vector3d reported =
+        projection.toMap({fixes[i].latitude_deg, fixes[i].longitude_deg, fixes[i].altitudeEllipsoidal_m()});
+    const Eigen::Vector3d expected =
+        antenna[i].T_map_frame.translation() + Eigen::Vector3d(std::stod(f[5]), std::stod(f[6]), std::stod(f[7]));
+    EXPECT_LT((reported - expected).head<2>().norm(), 1e-3) << "epoch " << i;
+    EXPECT_NEAR(reported.z(), expected.z(), 1e-3) << "epoch " << i;
+  }
+  EXPECT_EQ(with_position, fixes.size()) << "the first 3 s of the tiny survey are under open sky";
+}
+
+TEST_F(sim_pass_generator, LabelsCoverTheFrameStamps) {
+  const dataset::PassDataset d = dataset::PassDataset::open(pass());
+  const auto labels = d.labels();
+  const auto& frames = d.frames("vlp32c");
+  ASSERT_EQ(labels.size(), frames.size());
+  for (size_t i = 0; i < labels.size(); ++i) {
+    EXPECT_NEAR(labels[i].stamp_s, frames[i].stamp_s, 1e-6);
+    EXPECT_EQ(labels[i].cover, CoverKind::kOpenSky);  // s = 372..364 m: no deck
+  }
+}
+
+TEST_F(sim_pass_generator, FailureLeavesNoPartialFolder) {
+  const fs::path out = root_ / "failing";
+  fs::create_directories(out);
+  {
+    ScenarioConfig broken = *scenario_;
+    broken.passes[0].route[0].from_s_m = 5000.0;  // beyond the reach's end: fails after the partial folder exists
+    GenerateOptions options;
+    options.write_lidar = false;
+    EXPECT_CONTAINS(test::errorOf([&] { generatePass(broken, *world_, 0, out, options); }), "leaves the reach");
+  }
+  {
+    ScenarioConfig broken = *scenario_;
+    broken.lidars[1].model = "HDL-64E";  // fails late: after the GNSS files, ground truth and the first LiDAR
+    GenerateOptions options;
+    options.max_duration_s = 0.5;
+    EXPECT_CONTAINS(test::errorOf([&] { generatePass(broken, *world_, 0, out, options); }), "HDL-64E");
+  }
+  EXPECT_TRUE(fs::is_empty(out)) << (fs::is_empty(out) ? "" : fs::directory_iterator(out)->path().string());
+}
+
+}  // namespace
+}  // namespace rivermap::sim

@@ -5,6 +5,7 @@
 #include "shared/core/input_error.hpp"
 #include "shared/geo/projection_json.hpp"
 #include "shared/io/atomic_file.hpp"
+#include "shared/io/json_file.hpp"
 
 namespace rivermap::dataset {
 
@@ -83,12 +84,7 @@ void writeManifest(const std::filesystem::path& path, const PassManifest& m) {
 
 PassManifest readManifest(const std::filesystem::path& path) {
   const std::string where = path.string();
-  json root;
-  try {
-    root = json::parse(io::readFile(path));
-  } catch (const json::parse_error& error) {
-    throw InputError(where + ": not valid JSON: " + error.what());
-  }
+  const json root = io::readJsonFile(path);
   if (value<std::string>(root, "format", where) != "rivermap-pass")
     throw InputError(where + ": field 'format' is not 'rivermap-pass'");
   PassManifest m;

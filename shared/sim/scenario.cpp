@@ -7,6 +7,7 @@
 #include "shared/core/input_error.hpp"
 #include "shared/geo/projection_json.hpp"
 #include "shared/io/atomic_file.hpp"
+#include "shared/io/json_file.hpp"
 
 #ifndef RIVERMAP_SCENARIO_DIR
 #define RIVERMAP_SCENARIO_DIR "shared/sim/scenarios"
@@ -289,12 +290,7 @@ Eigen::Isometry3d Extrinsics::transform() const {
 }
 
 ScenarioConfig parseScenarioJson(const std::string& text, const std::string& where) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& error) {
-    throw InputError(where + ": not valid JSON: " + error.what());
-  }
+  const json root = io::parseJson(text, where);
   const Fields f(root, where, {"name", "seed", "projection", "world", "passes", "lidars", "gnss", "description"});
   ScenarioConfig s;
   f.get("name", s.name);

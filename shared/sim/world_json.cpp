@@ -4,6 +4,7 @@
 
 #include "shared/core/input_error.hpp"
 #include "shared/io/atomic_file.hpp"
+#include "shared/io/json_file.hpp"
 
 namespace rivermap::sim {
 
@@ -64,12 +65,7 @@ void writeWorldJson(const std::filesystem::path& path, const World& world, const
 
 World readWorldJson(const std::filesystem::path& path, std::vector<std::string>* pass_names) {
   const std::string where = path.string();
-  json root;
-  try {
-    root = json::parse(io::readFile(path));
-  } catch (const json::parse_error& error) {
-    throw InputError(where + ": not valid JSON: " + error.what());
-  }
+  const json root = io::readJsonFile(path);
   if (!root.is_object() || root.value("format", "") != "rivermap-world") throw InputError(where + ": field 'format' is not 'rivermap-world'");
   World world;
   try {

@@ -8,29 +8,19 @@
 #include "shared/dataset/frame_index.hpp"
 #include "shared/dataset/pass_dataset.hpp"
 #include "shared/dataset/pass_manifest.hpp"
-#include "tests/io/temp_dir.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace rivermap::dataset {
 namespace {
+
+using test::errorOf;
 
 namespace fs = std::filesystem;
 using dataset_manifest = test::TempDirTest;
 using dataset_frame_index = test::TempDirTest;
 using dataset_pass = test::TempDirTest;
 
-std::string errorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  } catch (const std::exception& error) {
-    return std::string("(not an InputError) ") + error.what();
-  }
-  return "(no InputError)";
-}
 
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "'" << (text) << "' lacks '" << (part) << "'"
 
 Eigen::Isometry3d pose(double x, double y, double z, double angle, const Eigen::Vector3d& axis) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

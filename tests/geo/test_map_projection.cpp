@@ -10,9 +10,12 @@
 #include <functional>
 
 #include "shared/core/input_error.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace rivermap::geo {
 namespace {
+
+using test::errorOf;
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -203,17 +206,7 @@ TEST(MapProjection, GridConvergenceMatchesFirstOrderFormula) {
   EXPECT_NEAR(enu.gridConvergence_rad(enu.toMap(east)), expected, 1e-2 * expected);
 }
 
-std::string errorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no InputError)";
-}
 
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "'" << (text) << "' lacks '" << (part) << "'"
 
 TEST(MapProjection, BadZonesAreRefused) {
   const auto make = [](ProjectionKind kind, int zone, const Geodetic& origin) {

@@ -6,21 +6,14 @@
 #include <nlohmann/json.hpp>
 
 #include "shared/core/input_error.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace rivermap::geo {
 namespace {
 
-std::string errorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no InputError)";
-}
+using test::errorOf;
 
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "'" << (text) << "' lacks '" << (part) << "'"
+
 
 ProjectionSpec tokyoJprcs() {
   ProjectionSpec s;

@@ -12,10 +12,12 @@
 
 #include "shared/core/input_error.hpp"
 #include "shared/io/atomic_file.hpp"
-#include "tests/io/temp_dir.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace rivermap::io {
 namespace {
+
+using test::errorOf;
 
 using PcdTest = test::TempDirTest;
 
@@ -46,17 +48,7 @@ void expectSamePoints(const LidarCloud& expected, const LidarCloud& actual) {
 }
 
 /// The InputError message `action` throws, or a marker when it throws none.
-std::string errorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no InputError)";
-}
 
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "'" << (text) << "' lacks '" << (part) << "'"
 
 /// A PCD header over FIELDS/SIZE/TYPE/COUNT lines given whole, for hand-made files.
 std::string header(const std::string& fields, const std::string& sizes, const std::string& types,

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "shared/io/lidar_pcd.hpp"
-#include "tests/io/temp_dir.hpp"
+#include "tests/support/test_support.hpp"
 
 // The point type of the ROS Velodyne driver: its PCD files carry ring and a per-point "time".
 namespace rivermap_test {

@@ -5,24 +5,16 @@
 #include <functional>
 
 #include "shared/core/input_error.hpp"
-#include "tests/io/temp_dir.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace rivermap::io {
 namespace {
 
+using test::errorOf;
+
 using TumTest = test::TempDirTest;
 
-std::string errorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no InputError)";
-}
 
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "'" << (text) << "' lacks '" << (part) << "'"
 
 TEST_F(TumTest, RoundTripKeepsMicrosecondsAndTenthsOfMillimetres) {
   Trajectory trajectory;

@@ -8,7 +8,7 @@
 #include "shared/nmea/nmea_log.hpp"
 #include "shared/sim/pass_generator.hpp"
 #include "shared/sim/world_builder.hpp"
-#include "tests/io/temp_dir.hpp"
+#include "tests/support/test_support.hpp"
 #include "tests/sim/sim_test_util.hpp"
 
 namespace rivermap::sim {

@@ -13,25 +13,16 @@
 #include "shared/core/input_error.hpp"
 #include "shared/sim/boat_motion.hpp"
 #include "shared/sim/world.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace rivermap::sim::test {
+
+using rivermap::test::errorOf;
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kKnot_mps = 1852.0 / 3600.0;
 
-inline std::string errorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  } catch (const std::exception& error) {
-    return std::string("(not an InputError) ") + error.what();
-  }
-  return "(no InputError)";
-}
 
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "'" << (text) << "' lacks '" << (part) << "'"
 
 inline Box makeBox(const Eigen::Vector3d& center, const Eigen::Vector3d& half, double yaw_rad = 0.0,
                    SurfaceClass surface = SurfaceClass::kWall, PassMask passes = kAllPasses) {

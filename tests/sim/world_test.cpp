@@ -7,7 +7,7 @@
 #include "shared/sim/ray_caster.hpp"
 #include "shared/sim/world_builder.hpp"
 #include "shared/sim/world_json.hpp"
-#include "tests/io/temp_dir.hpp"
+#include "tests/support/test_support.hpp"
 #include "tests/sim/sim_test_util.hpp"
 
 namespace rivermap::sim {

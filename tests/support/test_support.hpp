@@ -1,14 +1,35 @@
 #pragma once
-// A fresh directory per test, removed afterwards; named after the test so that parallel ctest runs do not clash.
+// What many test files need: a fresh directory per test, and the message of the InputError an action throws.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
+
+#include "shared/core/input_error.hpp"
+
+/// Expects `part` inside `text` (an error message usually), printing both when it is not.
+#define EXPECT_CONTAINS(text, part) \
+  EXPECT_NE(std::string(text).find(part), std::string::npos) << "'" << (text) << "' lacks '" << (part) << "'"
 
 namespace rivermap::test {
 
+/// The message of the InputError that `action` throws; a marker string when it throws nothing or another type.
+inline std::string errorOf(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const InputError& error) {
+    return error.what();
+  } catch (const std::exception& error) {
+    return std::string("(not an InputError) ") + error.what();
+  }
+  return "(no InputError)";
+}
+
+/// A fresh directory per test, removed afterwards; named after the test so that parallel ctest runs do not clash.
 class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {

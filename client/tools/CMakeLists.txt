@@ -1,0 +1,2 @@
+# Client programs: one folder each, a thin main.cpp over the client libraries.
+add_subdirectory(rivermap-odometry)

@@ -1,0 +1,62 @@
+#pragma once
+// Beyond the paper: a least-squares adjustment of the whole pass. Unknowns per node (every frame, or every
+// keyframe_every-th frame): the LiDAR position p (map, 3) and the odom-to-map yaw theta, so that
+// T_map_lidar = [Rz(theta) R_odom_lidar | p] (4 DoF; roll and pitch stay the odometry's, which is taken as
+// gravity-aligned). Constraints:
+//  - odometry between consecutive nodes: the relative translation in the first node's LiDAR frame and the
+//    relative yaw, r = [R_odom_i^T Rz(-theta_i)(p_j - p_i) - t_ij ; theta_j - theta_i], with the odometry's
+//    information (sigmas per metre and per radian, or the odometry's own 6x6 per-edge information, e.g. from
+//    its degeneracy report, marginalised to these 4 components);
+//  - GNSS antenna observations through the lever arm, r = p_k + Rz(theta_k) R_odom_k v_k - z, whitened by
+//    their sigmas (FIX and FLOAT by default, FLOAT down-weighted), under a robust loss so that a wrong FIX
+//    cannot pull the solution (iteratively reweighted);
+//  - a weak prior on the first node (gauge when GNSS is scarce).
+// Solved by Gauss-Newton on the sparse normal equations (Eigen SimplicialLDLT), started from the paper's
+// offline trajectory. Frames between keyframes get the odometry with the correction interpolated.
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "client/positioning/offline_trajectory.hpp"
+
+namespace rivermap::positioning {
+
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+/// Information of the odometry edge from frame i to frame i+1: a 6x6 matrix over the relative pose in the
+/// frame-i LiDAR frame, ordered [tx ty tz rx ry rz]; nullopt to use the settings' sigmas for that edge.
+using EdgeInformation = std::function<std::optional<Eigen::Matrix<double, 6, 6>>(std::size_t i)>;
+
+struct LeastSquaresSettings {
+  std::size_t keyframe_every = 1;         ///< nodes every N frames (1: every frame)
+  double odometry_sigma_per_m = 0.01;     ///< translation 1-sigma per metre travelled [m/m]
+  double yaw_sigma_per_m = 0.001;         ///< yaw 1-sigma per metre travelled [rad/m]
+  double yaw_sigma_per_rad = 0.01;        ///< yaw 1-sigma per radian turned [rad/rad]
+  double min_sigma_m = 0.002;             ///< floor of the translation sigma of an edge [m]
+  double min_sigma_rad = 0.0002;          ///< floor of the yaw sigma of an edge [rad]
+  EdgeInformation edge_information;       ///< optional per-edge information (replaces the sigmas)
+  bool use_fix = true, use_float = true, use_dgps = false, use_single = false;
+  double float_sigma_scale = 2.0;         ///< FLOAT sigmas multiplied by this (its errors are correlated)
+  bool exclude_rejected_fix = true;       ///< leave out the FIX epochs rejectWrongFix flags
+  RobustLoss loss = RobustLoss::kCauchy;
+  double loss_scale = 3.0;                ///< on the whitened residual norm (sigmas)
+  int max_iterations = 15;
+  double tolerance_m = 1e-4;              ///< stop when no unknown moves more than this [m] / [rad]
+  OfflineSettings initial;                ///< for the starting trajectory (paperOfflineTrajectory)
+};
+
+struct LeastSquaresResult {
+  Trajectory poses;                  ///< T_map_lidar per odometry frame
+  std::vector<double> gnss_weight;   ///< per observation: the final robust weight (0 unused or excluded)
+  std::vector<bool> rejected_fix;    ///< per observation, from rejectWrongFix
+  int iterations = 0;
+  double initial_cost = 0.0, final_cost = 0.0;  ///< robust cost, half the sum of rho(whitened^2)
+  std::size_t nodes = 0, gnss_used = 0;
+};
+
+/// Throws InputError for a non-increasing odometry or too few FIX epochs to start from.
+LeastSquaresResult adjustLeastSquares(const OdometryTrajectory& odometry, const std::vector<GnssObservation>& observations,
+                                      const Extrinsics& extrinsics, const LeastSquaresSettings& settings = {});
+
+}  // namespace rivermap::positioning

@@ -8,6 +8,9 @@ find_package(CLI11 2.1 REQUIRED)                   # command lines of every prog
 find_package(GTest 1.12 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)   # PNG plots of the evaluation tool
+pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)  # Velodyne captures (pcap files); before PCL, whose pcap support needs it
+pkg_check_modules(GPS REQUIRED IMPORTED_TARGET libgps)    # live GNSS through gpsd's own client library
+find_package(yaml-cpp 0.7 REQUIRED)                       # Velodyne calibrations in the ROS velodyne_pointcloud YAML
 
 # PCL: only the components we use. Its config is slow and drags VTK flags; keep it to these.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)

@@ -1,0 +1,154 @@
+#include "client/sensors/nmea_device.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+#include "shared/core/input_error.hpp"
+
+namespace rivermap::sensors {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::size_t kReadChunk = 4096;
+constexpr int kLongestWait_ms = 100;  // so retries and silence checks stay timely
+
+speed_t termiosSpeed(int baud) {
+  switch (baud) {
+    case 4800: return B4800;
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 115200: return B115200;
+    case 230400: return B230400;
+    case 460800: return B460800;
+    case 921600: return B921600;
+    default: return B0;
+  }
+}
+
+// Raw 8N1, no flow control, no modem control lines: receivers send plain lines and ignore DTR.
+bool configureSerial(int fd, int baud, std::string& why) {
+  termios tty{};
+  if (tcgetattr(fd, &tty) != 0) return why = std::strerror(errno), false;
+  cfmakeraw(&tty);
+  tty.c_cflag |= CLOCAL | CREAD;
+  tty.c_cflag &= ~(CSTOPB | PARENB | CRTSCTS);
+  tty.c_cc[VMIN] = 0;
+  tty.c_cc[VTIME] = 0;
+  cfsetispeed(&tty, termiosSpeed(baud));
+  cfsetospeed(&tty, termiosSpeed(baud));
+  if (tcsetattr(fd, TCSANOW, &tty) != 0) return why = std::strerror(errno), false;
+  return true;
+}
+
+std::string seconds(double value_s) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.1f s", value_s);
+  return text;
+}
+
+}  // namespace
+
+NmeaDeviceReader::NmeaDeviceReader(NmeaDeviceSettings settings, LinkEventHandler on_event)
+    : settings_(std::move(settings)), on_event_(std::move(on_event)), reconnector_(settings_.retry) {
+  if (termiosSpeed(settings_.baud) == B0)
+    throw InputError("NMEA device " + settings_.device.string() + ": baud " + std::to_string(settings_.baud) +
+                     " is not one of 4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600");
+}
+
+NmeaDeviceReader::~NmeaDeviceReader() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void NmeaDeviceReader::tryOpen() {
+  if (!reconnector_.due()) return;
+  const std::string name = settings_.device.string();
+  const int fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  std::string why;
+  if (fd < 0) why = std::strerror(errno);
+  const bool tty = fd >= 0 && ::isatty(fd);
+  if (tty && !configureSerial(fd, settings_.baud, why)) {
+    ::close(fd);
+  } else if (fd >= 0) {
+    struct stat info {};
+    is_regular_ = ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode);
+    is_tty_ = tty;
+    fd_ = fd;
+    silent_s_ = 0.0;
+    reconnector_.connected();
+    ++link_.connects;
+    if (on_event_) on_event_("NMEA " + name + ": opened" + (tty ? " at " + std::to_string(settings_.baud) + " baud" : ""));
+    return;
+  }
+  ++link_.failed_attempts;
+  link_.last_error = why;
+  const double delay_s = reconnector_.failed();
+  if (on_event_) on_event_("NMEA " + name + ": cannot open (" + why + "), retry in " + seconds(delay_s));
+}
+
+void NmeaDeviceReader::lose(const std::string& why) {
+  ::close(fd_);
+  fd_ = -1;
+  partial_line_.clear();  // a line cut by the loss would only count as malformed
+  ++link_.losses;
+  link_.last_error = why;
+  const double delay_s = reconnector_.failed();
+  if (on_event_) on_event_("NMEA " + settings_.device.string() + ": lost (" + why + "), retry in " + seconds(delay_s));
+}
+
+void NmeaDeviceReader::consume(const char* data, std::size_t size, std::vector<nmea::GnssFix>& completed) {
+  for (std::size_t i = 0; i < size; ++i) {
+    if (data[i] != '\n') {
+      if (partial_line_.size() <= nmea::NmeaParser::kMaxLineLength) partial_line_ += data[i];
+      continue;
+    }
+    parser_.feed(partial_line_, completed);
+    partial_line_.clear();
+  }
+}
+
+void NmeaDeviceReader::poll(double timeout_s, std::vector<nmea::GnssFix>& completed) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  char buffer[kReadChunk];
+  for (auto now = Clock::now(); now < deadline && !finished_; now = Clock::now()) {
+    const int wait_ms = std::min<int>(kLongestWait_ms,
+        static_cast<int>(std::ceil(std::chrono::duration<double, std::milli>(deadline - now).count())));
+    if (fd_ < 0) {
+      tryOpen();
+      if (fd_ < 0) std::this_thread::sleep_for(std::chrono::milliseconds(wait_ms));
+      continue;
+    }
+    pollfd ready{fd_, POLLIN, 0};
+    const int events = ::poll(&ready, 1, is_regular_ ? 0 : wait_ms);
+    if (events == 0) {
+      silent_s_ += wait_ms / 1000.0;
+      if (is_tty_ && silent_s_ > settings_.silence_timeout_s) lose("silent for " + seconds(silent_s_));
+      continue;
+    }
+    const ssize_t n = ::read(fd_, buffer, sizeof(buffer));
+    if (n > 0) {
+      silent_s_ = 0.0;
+      consume(buffer, static_cast<std::size_t>(n), completed);
+    } else if (n == 0 && is_regular_) {
+      if (!partial_line_.empty()) parser_.feed(partial_line_, completed);
+      partial_line_.clear();
+      parser_.finish(completed);
+      finished_ = true;
+    } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
+      lose(n == 0 ? "hung up" : std::strerror(errno));  // unplugged USB: EIO; closed pty or FIFO writer: 0
+    }
+  }
+}
+
+}  // namespace rivermap::sensors

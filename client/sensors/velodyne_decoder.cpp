@@ -1,0 +1,212 @@
+#include "client/sensors/velodyne_decoder.hpp"
+
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "shared/core/input_error.hpp"
+
+namespace rivermap::sensors {
+namespace {
+
+constexpr double kUnitsToRad = M_PI / 18000.0;  // azimuth counts of 0.01 deg
+// Blocks more than 5 degrees apart are not one rotation's neighbours (a corrupt azimuth): interpolating across
+// them would smear the points.
+constexpr double kMaxBlockStep_units = 500.0;
+// ROS's two-point distance correction: calibrated at x = 2.4 m and y = 1.93 m, and at 25.04 m on both axes.
+constexpr double kTwoPointX_m = 2.4, kTwoPointY_m = 1.93, kTwoPointFar_m = 25.04;
+
+double azimuthStep_units(std::uint16_t from, std::uint16_t to) {
+  return static_cast<double>((to + kAzimuthUnits - from) % kAzimuthUnits);
+}
+
+// The rotation rate over the whole packet: single block steps jitter by several 0.01 deg (the encoder is read
+// once per block), the mean over eleven steps does not. 0 when the blocks are not one rotation's neighbours.
+double meanBlockStep_units(const DataPacket& packet, int step) {
+  const int last = kBlocksPerPacket - step;
+  const double total = azimuthStep_units(packet.blocks[0].azimuth, packet.blocks[last].azimuth);
+  const double mean = total / (last / step);
+  return mean <= kMaxBlockStep_units ? mean : 0.0;
+}
+
+double positiveModulo(double value, double modulus) {
+  const double r = std::fmod(value, modulus);
+  return r < 0 ? r + modulus : r;
+}
+
+}  // namespace
+
+struct VelodyneDecoder::Firing {
+  int block = 0;           ///< the block holding the (last) return; the strongest is block + 1 in dual mode
+  bool dual = false;
+  double step_units = 0;   ///< azimuth advance to the next firing's block [0.01 deg]
+  ReturnMode mode = ReturnMode::kStrongest;
+};
+
+VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibration, DecoderSettings settings)
+    : model_(model), calibration_(std::move(calibration)), settings_(settings) {
+  if (static_cast<int>(calibration_.lasers.size()) != laserCount(model_))
+    throw InputError("Velodyne calibration has " + std::to_string(calibration_.lasers.size()) + " lasers, a " +
+                     std::string(toString(model_)) + " has " + std::to_string(laserCount(model_)));
+  for (const auto& laser : calibration_.lasers)
+    trig_.push_back({std::cos(laser.vert_correction_rad), std::sin(laser.vert_correction_rad), laser.rot_correction_rad});
+}
+
+PacketStatus VelodyneDecoder::addPacket(const std::uint8_t* data, std::size_t size, double packet_stamp_s,
+                                        std::vector<Sweep>& completed) {
+  const auto packet = parseDataPacket(data, size);
+  if (!packet) {
+    ++stats_.wrong_size;
+    return PacketStatus::kWrongSize;
+  }
+  for (const auto& block : packet->blocks) {
+    if (block.flag != kBlockFlag || block.azimuth >= kAzimuthUnits) {
+      ++stats_.bad_block_flag;
+      return PacketStatus::kBadBlockFlag;
+    }
+  }
+  const auto mode = returnModeFromByte(packet->return_mode);
+  if (!mode) {
+    ++stats_.unknown_return_mode;
+    return PacketStatus::kUnknownReturnMode;
+  }
+  if (packet->product_id != productId(model_)) ++stats_.product_mismatch;
+  ++stats_.packets;
+  completed_ = &completed;
+  counted_in_sweep_ = false;
+
+  const bool dual = *mode == ReturnMode::kDual;
+  const int step = dual ? 2 : 1;
+  const double step_units = meanBlockStep_units(*packet, step);
+  for (int b = 0; b < kBlocksPerPacket; b += step) decodeFiring(*packet, Firing{b, dual, step_units, *mode}, packet_stamp_s);
+  completed_ = nullptr;
+  return PacketStatus::kDecoded;
+}
+
+void VelodyneDecoder::decodeFiring(const DataPacket& packet, const Firing& firing, double packet_stamp_s) {
+  const int sequences = sequencesPerBlock(model_);
+  const int per_sequence = kChannelsPerBlock / sequences;
+  const int lasers = laserCount(model_);
+  const RawBlock& first = packet.blocks[firing.block];
+  const RawBlock* second = firing.dual ? &packet.blocks[firing.block + 1] : nullptr;
+  const double block_offset_s = firingOffset_s(model_, firing.dual, firing.block, 0);
+  const double cut_units = settings_.cut_azimuth_deg * 100.0;
+
+  for (int seq = 0; seq < sequences; ++seq) {
+    const double sequence_units = first.azimuth + firing.step_units * seq / sequences;
+    const double relative = positiveModulo(sequence_units - cut_units, kAzimuthUnits);
+    const double sequence_stamp_s =
+        packet_stamp_s + firingOffset_s(model_, firing.dual, firing.block, seq * per_sequence);
+    if (!in_sweep_) {
+      startSweep(sequence_stamp_s, false, relative, firing.mode);
+    } else if (last_relative_azimuth_ - relative > kAzimuthUnits / 2) {  // a wrap, not encoder jitter
+      completeSweep(true, *completed_);
+      startSweep(sequence_stamp_s, true, relative, firing.mode);
+    }
+    last_relative_azimuth_ = relative;
+    if (!counted_in_sweep_) {
+      ++sweep_.packets;
+      counted_in_sweep_ = true;
+    }
+    const double packet_to_sweep_s = packet_stamp_s - sweep_.stamp_s;
+    for (int c = seq * per_sequence; c < (seq + 1) * per_sequence; ++c) {
+      const int laser = c % lasers;
+      const double offset_s = firingOffset_s(model_, firing.dual, firing.block, c);
+      const double azimuth_units =
+          settings_.azimuth == AzimuthModel::kPerLaserTiming
+              ? first.azimuth + firing.step_units * (offset_s - block_offset_s) / blockDuration_s(model_)
+              : sequence_units;
+      const double azimuth_rad = azimuth_units * kUnitsToRad;
+      const auto t_s = static_cast<float>(packet_to_sweep_s + offset_s);
+      const auto& calibration = calibration_.lasers[static_cast<size_t>(laser)];
+      const auto& trig = trig_[static_cast<size_t>(laser)];
+      const RawReturn last = first.returns[c];
+      if (!second) {
+        emit(calibration, trig, last, azimuth_rad, t_s);
+        continue;
+      }
+      const RawReturn other = second->returns[c];
+      switch (settings_.dual) {
+        case DualReturns::kLast: emit(calibration, trig, last, azimuth_rad, t_s); break;
+        case DualReturns::kStrongest:
+          emit(calibration, trig, other.reflectivity >= last.reflectivity ? other : last, azimuth_rad, t_s);
+          break;
+        case DualReturns::kBoth:
+          emit(calibration, trig, last, azimuth_rad, t_s);
+          if (other.distance == last.distance) {
+            ++stats_.duplicate_dual;
+          } else {
+            emit(calibration, trig, other, azimuth_rad, t_s);
+          }
+          break;
+      }
+    }
+  }
+}
+
+void VelodyneDecoder::emit(const LaserCalibration& laser, const LaserTrig& trig, RawReturn raw, double azimuth_rad,
+                           float t_s) {
+  ++stats_.returns;
+  if (raw.distance == 0) {
+    ++stats_.no_return;
+    return;
+  }
+  const double d = raw.distance * calibration_.distance_resolution_m + laser.dist_correction_m;
+  if (d < settings_.min_range_m || d > settings_.max_range_m) {
+    ++stats_.out_of_range;
+    return;
+  }
+  const double a = azimuth_rad - trig.rot_rad;
+  const double sin_a = std::sin(a), cos_a = std::cos(a);
+  const double vo = laser.vert_offset_correction_m, ho = laser.horiz_offset_correction_m;
+  double d_x = d, d_y = d;  // ROS's two-point correction uses a different distance along each axis
+  if (laser.two_pt_correction_available) {
+    const double xy = d * trig.cos_vert - vo * trig.sin_vert;
+    const double xx = std::abs(xy * sin_a - ho * cos_a), yy = std::abs(xy * cos_a + ho * sin_a);
+    const double dc = laser.dist_correction_m;
+    d_x += (dc - laser.dist_correction_x_m) * (xx - kTwoPointX_m) / (kTwoPointFar_m - kTwoPointX_m) +
+           laser.dist_correction_x_m - dc;
+    d_y += (dc - laser.dist_correction_y_m) * (yy - kTwoPointY_m) / (kTwoPointFar_m - kTwoPointY_m) +
+           laser.dist_correction_y_m - dc;
+  }
+  // Velodyne's manual frame has X right and Y front; ROS's has x front and y left.
+  const double right = (d_x * trig.cos_vert - vo * trig.sin_vert) * sin_a - ho * cos_a;
+  const double front = (d_y * trig.cos_vert - vo * trig.sin_vert) * cos_a + ho * sin_a;
+  io::LidarPoint point;
+  point.x = static_cast<float>(front);
+  point.y = static_cast<float>(-right);
+  point.z = static_cast<float>(d_y * trig.sin_vert + vo * trig.cos_vert);
+  point.intensity = raw.reflectivity;
+  point.ring = laser.ring;
+  point.t = t_s;
+  sweep_.cloud.push_back(point);
+  ++stats_.points;
+}
+
+void VelodyneDecoder::startSweep(double stamp_s, bool at_cut, double relative_azimuth, ReturnMode mode) {
+  const size_t expected = sweep_.cloud.capacity();
+  sweep_ = Sweep{};
+  sweep_.cloud.reserve(expected > 0 ? expected : expected_points_);
+  sweep_.stamp_s = stamp_s;
+  sweep_.starts_at_cut = at_cut;
+  sweep_.return_mode = mode;
+  in_sweep_ = true;
+  counted_in_sweep_ = false;
+  first_relative_azimuth_ = relative_azimuth;
+}
+
+void VelodyneDecoder::completeSweep(bool at_cut, std::vector<Sweep>& completed) {
+  if (!in_sweep_) return;
+  in_sweep_ = false;
+  if (sweep_.cloud.empty()) return;
+  sweep_.ends_at_cut = at_cut;
+  sweep_.coverage_deg = (last_relative_azimuth_ - first_relative_azimuth_) / 100.0;
+  expected_points_ = sweep_.cloud.size() + sweep_.cloud.size() / 8;
+  ++stats_.sweeps;
+  completed.push_back(std::move(sweep_));
+  sweep_ = Sweep{};
+}
+
+void VelodyneDecoder::finish(std::vector<Sweep>& completed) { completeSweep(false, completed); }
+
+}  // namespace rivermap::sensors

@@ -1,2 +1,3 @@
 # Client programs: one folder each, a thin main.cpp over the client libraries.
 add_subdirectory(rivermap-odometry)
+add_subdirectory(rivermap-import)

@@ -62,15 +62,19 @@ BaselineHeading headingFromBaseline(const BaselinePoint& first, const BaselinePo
 BaselineHeading latestBaselineHeading(const std::vector<BaselinePoint>& history, const BaselineSettings& settings) {
   if (history.size() < 2) return {};
   const BaselinePoint& newest = history.back();
-  BaselineHeading newest_pair = headingFromBaseline(history[history.size() - 2], newest, settings);
-  for (std::size_t i = 0; i + 1 < history.size(); ++i) {
-    if (newest.stamp_s - history[i].stamp_s > settings.max_window_s) continue;
+  BaselineHeading answer = headingFromBaseline(history[history.size() - 2], newest, settings);
+  std::optional<BaselineHeading> longest;
+  // Newest first: the first valid pair reaching the preferred length (long enough for the GNSS noise, short
+  // enough for the odometry's yaw drift), else the longest valid one inside the window.
+  for (std::size_t i = history.size() - 1; i-- > 0;) {
+    if (newest.stamp_s - history[i].stamp_s > settings.max_window_s) break;
     const BaselineHeading h = headingFromBaseline(history[i], newest, settings);
-    if (h.valid) return h;
-    // A stop or a turn inside the window refuses every pair that spans it; report that reason.
-    if (h.refusal == HeadingRefusal::kStopped || h.refusal == HeadingRefusal::kTurningOnTheSpot) newest_pair = h;
+    if (h.valid && h.baseline_m >= settings.preferred_baseline_m) return h;
+    if (h.valid && (!longest || h.baseline_m > longest->baseline_m)) longest = h;
+    // A stop or a turn inside the window refuses the pairs that span it; report that reason.
+    if (h.refusal == HeadingRefusal::kStopped || h.refusal == HeadingRefusal::kTurningOnTheSpot) answer = h;
   }
-  return newest_pair;
+  return longest ? *longest : answer;
 }
 
 Eigen::Isometry3d initialLidarPose(const Eigen::Vector3d& p_map_antenna, double heading_rad,

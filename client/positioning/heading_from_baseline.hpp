@@ -12,6 +12,7 @@ namespace rivermap::positioning {
 
 struct BaselineSettings {
   double min_baseline_m = 2.0;        ///< shorter baselines leave the direction to the GNSS noise [m]
+  double preferred_baseline_m = 10.0; ///< latestBaselineHeading takes the newest pair this long [m]
   double max_window_s = 10.0;         ///< the two points at most this far apart in time [s]
   double min_speed_mps = 0.3;         ///< below: stopped [m/s]
   double max_yaw_change_rad = 0.087;  ///< odometry yaw change between the points above which the boat turned (5 deg) [rad]
@@ -51,8 +52,9 @@ struct BaselineHeading {
 BaselineHeading headingFromBaseline(const BaselinePoint& first, const BaselinePoint& second,
                                     const BaselineSettings& settings = {});
 
-/// The heading at the newest point of `history` (sorted by time): paired with the oldest point inside the
-/// window that passes every check (a longer baseline is less noisy), else the refusal of the newest pair.
+/// The heading at the newest point of `history` (sorted by time): paired with the newest earlier point at
+/// least preferred_baseline_m away that passes every check, else the longest valid pair in the window, else
+/// the refusal (a stop or turn inside the window when there was one).
 BaselineHeading latestBaselineHeading(const std::vector<BaselinePoint>& history,
                                       const BaselineSettings& settings = {});
 

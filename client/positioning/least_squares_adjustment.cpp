@@ -3,6 +3,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "shared/core/input_error.hpp"
@@ -149,36 +150,57 @@ struct Linearization {
   double cost = 0.0;
 };
 
+/// Every entry, zeros too: the sparsity pattern must stay the same across iterations (analyzed once).
 void addBlock(Linearization& lin, std::size_t a, std::size_t b, const Matrix4d& block) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c)
-      if (block(r, c) != 0.0)
-        lin.triplets.emplace_back(static_cast<int>(4 * a) + r, static_cast<int>(4 * b) + c, block(r, c));
+      lin.triplets.emplace_back(static_cast<int>(4 * a) + r, static_cast<int>(4 * b) + c, block(r, c));
 }
 
-void linearizeOdometry(const Problem& pb, const OdometryTrajectory& odo, const Eigen::VectorXd& x, Linearization& lin) {
+/// Adds J^T W J and J^T W r over the unknowns `idx` (columns of J).
+template <int R, int C>
+void addTerm(Linearization& lin, const std::array<int, C>& idx, const Eigen::Matrix<double, R, C>& J,
+             const Eigen::Matrix<double, R, R>& W, const Eigen::Matrix<double, R, 1>& r) {
+  const Eigen::Matrix<double, C, C> H = J.transpose() * W * J;
+  const Eigen::Matrix<double, C, 1> g = J.transpose() * W * r;
+  for (int a = 0; a < C; ++a) {
+    lin.g(idx[a]) += g(a);
+    for (int b = 0; b < C; ++b) lin.triplets.emplace_back(idx[a], idx[b], H(a, b));
+  }
+}
+
+/// Odometry edges over [node i, node j, scale bias, yaw-rate bias]; the biases are the odometry's systematic
+/// drift (too long by a factor 1 + lambda, turning beta rad per metre), which a random-walk weight alone
+/// would leave to bend the trajectory.
+void linearizeOdometry(const Problem& pb, const OdometryTrajectory& odo, const Eigen::VectorXd& x, bool biases,
+                       Linearization& lin) {
+  const int nb = static_cast<int>(x.size()) - 2;
+  const double lambda = biases ? x(nb) : 0.0, beta = biases ? x(nb + 1) : 0.0;
   for (const OdometryEdge& e : pb.odometry) {
-    const Eigen::Vector3d pi = x.segment<3>(static_cast<Eigen::Index>(4 * e.i));
-    const Eigen::Vector3d pj = x.segment<3>(static_cast<Eigen::Index>(4 * e.j));
-    const double ti = x(static_cast<Eigen::Index>(4 * e.i + 3)), tj = x(static_cast<Eigen::Index>(4 * e.j + 3));
+    const int i = static_cast<int>(4 * e.i), j = static_cast<int>(4 * e.j);
+    const Eigen::Vector3d dp = x.segment<3>(j) - x.segment<3>(i);
+    const double ti = x(i + 3), tj = x(j + 3);
     const Eigen::Matrix3d Ro = odo[pb.node_frame[e.i]].T_odom_lidar.linear();
     const Eigen::Matrix3d A = Ro.transpose() * rotZ(ti).transpose();
+    const double d = e.t.norm();
     Eigen::Vector4d r;
-    r << A * (pj - pi) - e.t, tj - ti;
-    Eigen::Matrix<double, 4, 8> J = Eigen::Matrix<double, 4, 8>::Zero();
+    r << A * dp - (1.0 + lambda) * e.t, tj - ti - beta * d;
+    Eigen::Matrix<double, 4, 10> J = Eigen::Matrix<double, 4, 10>::Zero();
     J.block<3, 3>(0, 0) = -A;
-    J.block<3, 1>(0, 3) = Ro.transpose() * (-kS) * rotZ(ti).transpose() * (pj - pi);
+    J.block<3, 1>(0, 3) = Ro.transpose() * (-kS) * rotZ(ti).transpose() * dp;
     J.block<3, 3>(0, 4) = A;
     J(3, 3) = -1.0;
     J(3, 7) = 1.0;
-    const Eigen::Matrix<double, 8, 8> H = J.transpose() * e.information * J;
-    const Eigen::Matrix<double, 8, 1> g = J.transpose() * e.information * r;
-    addBlock(lin, e.i, e.i, H.topLeftCorner<4, 4>());
-    addBlock(lin, e.i, e.j, H.topRightCorner<4, 4>());
-    addBlock(lin, e.j, e.i, H.bottomLeftCorner<4, 4>());
-    addBlock(lin, e.j, e.j, H.bottomRightCorner<4, 4>());
-    lin.g.segment<4>(static_cast<Eigen::Index>(4 * e.i)) += g.head<4>();
-    lin.g.segment<4>(static_cast<Eigen::Index>(4 * e.j)) += g.tail<4>();
+    if (biases) {
+      J.block<3, 1>(0, 8) = -e.t;
+      J(3, 9) = -d;
+    }
+    const std::array<int, 10> idx = {i, i + 1, i + 2, i + 3, j, j + 1, j + 2, j + 3, biases ? nb : 0, biases ? nb + 1 : 0};
+    if (biases) addTerm<4, 10>(lin, idx, J, e.information, r);
+    else {
+      const std::array<int, 8> idx8 = {i, i + 1, i + 2, i + 3, j, j + 1, j + 2, j + 3};
+      addTerm<4, 8>(lin, idx8, J.leftCols<8>(), e.information, r);
+    }
     lin.cost += 0.5 * r.dot(e.information * r);
   }
 }
@@ -193,18 +215,32 @@ void linearizeGnss(const Problem& pb, const Eigen::VectorXd& x, const LeastSquar
     Eigen::Matrix<double, 3, 4> J;
     J.leftCols<3>() = e.sqrt_info.asDiagonal();
     J.col(3) = (kS * Rz * e.w).cwiseProduct(e.sqrt_info);
-    addBlock(lin, e.node, e.node, weight * J.transpose() * J);
-    lin.g.segment<4>(at) += weight * J.transpose() * r;
+    const int a = static_cast<int>(at);
+    addTerm<3, 4>(lin, {a, a + 1, a + 2, a + 3}, J, weight * Eigen::Matrix3d::Identity(), r);
     lin.cost += 0.5 * rho;
     if (weights) (*weights)[e.obs] = weight;
   }
 }
 
 /// A weak prior on the first node keeps the system regular when GNSS leaves the gauge open.
-void addPrior(const Problem& pb, const Eigen::VectorXd& x, Linearization& lin) {
+/// A weak prior on the first node keeps the system regular when GNSS leaves the gauge open; the biases get
+/// a prior of their own (settings' sigmas) so that a pass without GNSS does not invent them.
+void addPrior(const Problem& pb, const Eigen::VectorXd& x, bool biases, const LeastSquaresSettings& s,
+              Linearization& lin) {
   constexpr double kInformation = 1e-6;
-  addBlock(lin, 0, 0, kInformation * Matrix4d::Identity());
-  lin.g.head<4>() += kInformation * (x.head<4>() - pb.x0.head<4>());
+  for (int k = 0; k < 4; ++k) {
+    lin.triplets.emplace_back(k, k, kInformation);
+    lin.g(k) += kInformation * (x(k) - pb.x0(k));
+  }
+  if (!biases) return;
+  const int nb = static_cast<int>(x.size()) - 2;
+  const double w_scale = 1.0 / (s.scale_bias_sigma * s.scale_bias_sigma);
+  const double w_yaw = 1.0 / (s.yaw_bias_sigma_rad_per_m * s.yaw_bias_sigma_rad_per_m);
+  lin.triplets.emplace_back(nb, nb, w_scale);
+  lin.triplets.emplace_back(nb + 1, nb + 1, w_yaw);
+  lin.g(nb) += w_scale * x(nb);
+  lin.g(nb + 1) += w_yaw * x(nb + 1);
+  lin.cost += 0.5 * (w_scale * x(nb) * x(nb) + w_yaw * x(nb + 1) * x(nb + 1));
 }
 
 Linearization linearize(const Problem& pb, const OdometryTrajectory& odo, const Eigen::VectorXd& x,
@@ -212,9 +248,9 @@ Linearization linearize(const Problem& pb, const OdometryTrajectory& odo, const 
   Linearization lin;
   lin.g = Eigen::VectorXd::Zero(x.size());
   lin.triplets.reserve(pb.odometry.size() * 64 + pb.gnss.size() * 16 + 16);
-  linearizeOdometry(pb, odo, x, lin);
+  linearizeOdometry(pb, odo, x, s.estimate_odometry_bias, lin);
   linearizeGnss(pb, x, s, lin, weights);
-  addPrior(pb, x, lin);
+  addPrior(pb, x, s.estimate_odometry_bias, s, lin);
   return lin;
 }
 
@@ -254,6 +290,10 @@ LeastSquaresResult adjustLeastSquares(const OdometryTrajectory& odometry, const 
   result.gnss_weight.assign(observations.size(), 0.0);
 
   Eigen::VectorXd x = pb.x0;
+  if (settings.estimate_odometry_bias) {
+    x.conservativeResize(x.size() + 2);
+    x.tail<2>().setZero();
+  }
   const auto n = static_cast<Eigen::Index>(x.size());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   for (int it = 0; it < settings.max_iterations; ++it) {
@@ -271,6 +311,10 @@ LeastSquaresResult adjustLeastSquares(const OdometryTrajectory& odometry, const 
   }
   result.final_cost = linearize(pb, odometry, x, settings, &result.gnss_weight).cost;
   result.poses = framePoses(pb, odometry, x);
+  if (settings.estimate_odometry_bias) {
+    result.scale_bias = x(x.size() - 2);
+    result.yaw_bias_rad_per_m = x(x.size() - 1);
+  }
   return result;
 }
 

@@ -10,7 +10,10 @@
 //  - GNSS antenna observations through the lever arm, r = p_k + Rz(theta_k) R_odom_k v_k - z, whitened by
 //    their sigmas (FIX and FLOAT by default, FLOAT down-weighted), under a robust loss so that a wrong FIX
 //    cannot pull the solution (iteratively reweighted);
-//  - a weak prior on the first node (gauge when GNSS is scarce).
+//  - a weak prior on the first node (gauge when GNSS is scarce);
+//  - optionally (default) two pass-wide unknowns for the odometry's systematic drift, a scale error and a
+//    yaw drift per metre, with priors: drift is mostly systematic, and without them the random-walk weights
+//    would let the adjustment bend the yaw to absorb a scale error (seen on the tiny pass: 0.57 m vs 0.07 m).
 // Solved by Gauss-Newton on the sparse normal equations (Eigen SimplicialLDLT), started from the paper's
 // offline trajectory. Frames between keyframes get the odometry with the correction interpolated.
 #include <Eigen/Core>
@@ -31,11 +34,14 @@ using EdgeInformation = std::function<std::optional<Eigen::Matrix<double, 6, 6>>
 struct LeastSquaresSettings {
   std::size_t keyframe_every = 1;         ///< nodes every N frames (1: every frame)
   double odometry_sigma_per_m = 0.01;     ///< translation 1-sigma per metre travelled [m/m]
-  double yaw_sigma_per_m = 0.001;         ///< yaw 1-sigma per metre travelled [rad/m]
+  double yaw_sigma_per_m = 0.002;         ///< yaw 1-sigma per metre travelled [rad/m]
   double yaw_sigma_per_rad = 0.01;        ///< yaw 1-sigma per radian turned [rad/rad]
   double min_sigma_m = 0.002;             ///< floor of the translation sigma of an edge [m]
   double min_sigma_rad = 0.0002;          ///< floor of the yaw sigma of an edge [rad]
   EdgeInformation edge_information;       ///< optional per-edge information (replaces the sigmas)
+  bool estimate_odometry_bias = true;     ///< two more unknowns: odometry scale error and yaw drift per metre
+  double scale_bias_sigma = 0.05;         ///< prior 1-sigma of the scale error [-]
+  double yaw_bias_sigma_rad_per_m = 0.005;  ///< prior 1-sigma of the yaw drift [rad/m]
   bool use_fix = true, use_float = true, use_dgps = false, use_single = false;
   double float_sigma_scale = 2.0;         ///< FLOAT sigmas multiplied by this (its errors are correlated)
   bool exclude_rejected_fix = true;       ///< leave out the FIX epochs rejectWrongFix flags
@@ -53,6 +59,8 @@ struct LeastSquaresResult {
   int iterations = 0;
   double initial_cost = 0.0, final_cost = 0.0;  ///< robust cost, half the sum of rho(whitened^2)
   std::size_t nodes = 0, gnss_used = 0;
+  double scale_bias = 0.0;          ///< estimated: the odometry is (1 + scale_bias) too long
+  double yaw_bias_rad_per_m = 0.0;  ///< estimated: the odom-to-map yaw changes by this per metre [rad/m]
 };
 
 /// Throws InputError for a non-increasing odometry or too few FIX epochs to start from.

@@ -137,6 +137,19 @@ void traverseGap(const Pass& pass, std::size_t k, std::size_t f0, std::size_t f1
   }
 }
 
+/// The paper interpolates short covers because they are straight and run at constant speed; the odometry
+/// says whether this one does: its antenna track may leave the time-linear chord by at most
+/// max_interpolation_deviation_m.
+bool straight(const Pass& pass, std::size_t k, std::size_t f0, std::size_t f1, const OfflineSettings& s) {
+  const Anchor& a = pass.anchors[k];
+  const Anchor& b = pass.anchors[k + 1];
+  for (std::size_t i = f0; i < f1; ++i) {
+    const double f = (pass.odometry[i].stamp_s - a.stamp_s) / (b.stamp_s - a.stamp_s);
+    if ((antennaInOdom(pass, i) - ((1.0 - f) * a.q + f * b.q)).norm() > s.max_interpolation_deviation_m) return false;
+  }
+  return true;
+}
+
 /// Frames before the first or after the last anchor: the odometry from that anchor.
 void deadReckon(const Pass& pass, std::size_t k, const Azimuth& azimuth, std::size_t f0, std::size_t f1,
                 Trajectory& out) {
@@ -166,7 +179,8 @@ OfflineResult georeference(const OdometryTrajectory& odometry, const std::vector
     const std::size_t f0 = frameAtOrAfter(anchors[k].stamp_s), f1 = frameAtOrAfter(anchors[k + 1].stamp_s);
     if (f0 >= f1) continue;
     const bool long_cover = anchors[k + 1].d_m - anchors[k].d_m >= s.long_cover_min_m;
-    const bool traverse = rule == GapRule::kTraverse || (rule == GapRule::kByLength && long_cover);
+    const bool traverse = rule == GapRule::kTraverse ||
+                          (rule == GapRule::kByLength && (long_cover || !straight(pass, k, f0, f1, s)));
     if (traverse) traverseGap(pass, k, f0, f1, result.poses);
     else interpolateGap(pass, k, f0, f1, result.poses);
     const PoseSource source = anchors[k + 1].stamp_s - anchors[k].stamp_s <= 0.5 ? PoseSource::kOpenSky

@@ -21,6 +21,8 @@ namespace rivermap::positioning {
 
 struct OfflineSettings {
   double long_cover_min_m = 50.0;       ///< gaps with at least this odometry travel are long covers [m]
+  double max_interpolation_deviation_m = 0.05;  ///< paperOfflineTrajectory traverses a short gap whose odometry
+                                                ///< leaves the constant-speed chord by more [m]
   double azimuth_window_m = 15.0;       ///< FIX epochs within this travel before / after a gap give its azimuths [m]
   double min_azimuth_baseline_m = 2.0;  ///< a window spanning less gives no azimuth (the pass's fit is used) [m]
   bool reject_wrong_fix = true;         ///< leave out the FIX epochs rejectWrongFix flags
@@ -54,7 +56,9 @@ OfflineResult interpolateShortCovers(const OdometryTrajectory& odometry, const s
 OfflineResult openTraverse(const OdometryTrajectory& odometry, const std::vector<GnssObservation>& observations,
                            const Extrinsics& extrinsics, const OfflineSettings& settings = {});
 
-/// The paper's offline method: gaps shorter than long_cover_min_m interpolated, longer ones traversed.
+/// The paper's offline method: gaps shorter than long_cover_min_m interpolated, longer ones traversed; a
+/// short gap that is not straight at constant speed (its odometry leaves the time-linear chord by more than
+/// max_interpolation_deviation_m) is traversed too, since the paper's rule assumes it is.
 OfflineResult paperOfflineTrajectory(const OdometryTrajectory& odometry, const std::vector<GnssObservation>& observations,
                                      const Extrinsics& extrinsics, const OfflineSettings& settings = {});
 

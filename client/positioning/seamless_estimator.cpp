@@ -76,6 +76,7 @@ void SeamlessEstimator::tryInitialize(const GnssObservation& o, const Eigen::Iso
   P_.diagonal() << o.sigma_horizontal_m * o.sigma_horizontal_m, o.sigma_horizontal_m * o.sigma_horizontal_m,
       o.sigma_vertical_m * o.sigma_vertical_m, h.sigma_rad * h.sigma_rad;
   initialized_ = true;
+  last_accepted_fix_s_ = o.stamp_s;
   history_.clear();
 }
 
@@ -93,16 +94,23 @@ void SeamlessEstimator::update(const GnssObservation& o, const Eigen::Isometry3d
   const double d2 = y.dot(S.ldlt().solve(y));
   log_.innovation_m = y.norm();
   log_.mahalanobis2 = d2;
-  if (d2 > settings_.gate_chi2) {
+  // A FIX refused for longer than any wrong fix lasts means the estimate drifted, not the fix: take it.
+  const bool reacquire = o.isFix() && o.stamp_s - last_accepted_fix_s_ > settings_.reacquire_after_s;
+  if (d2 > settings_.gate_chi2 && !reacquire) {
     ++log_.gnss_rejected;
     return;
   }
+  if (d2 > settings_.gate_chi2) P_.topLeftCorner<3, 3>() += Eigen::Matrix3d(y.cwiseProduct(y).asDiagonal());
   const Eigen::Matrix<double, 4, 3> K = P_ * H.transpose() * S.inverse();
   x_ += K * y;
   const Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity() - K * H;
   P_ = IKH * P_ * IKH.transpose() + K * Eigen::Matrix3d(sigma.cwiseProduct(sigma).asDiagonal()) * K.transpose();
   ++log_.gnss_used;
-  distance_since_update_m_ = 0.0;
+  // Only a FIX ends the drift: FLOAT errors are correlated over seconds, so they bound it without ending it.
+  if (o.isFix()) {
+    distance_since_update_m_ = 0.0;
+    last_accepted_fix_s_ = o.stamp_s;
+  }
 }
 
 void SeamlessEstimator::apply(const GnssObservation& o) {

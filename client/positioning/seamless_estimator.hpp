@@ -4,7 +4,9 @@
 //  - predict per LiDAR frame with the odometry increment, p += Rz(theta) (o_k - o_k-1); the odometry's
 //    sigma grows linearly with the distance since the last GNSS update (drift is systematic) and the turn;
 //  - update with GNSS antenna observations through the lever arm, weighted by their sigmas (GST or per
-//    kind; FLOAT inflated), after a Mahalanobis gate that refuses a wrong FIX (or any outlier);
+//    kind; FLOAT inflated), after a Mahalanobis gate that refuses a wrong FIX (or any outlier); a FIX still
+//    refused reacquire_after_s after the last accepted one resets the estimate (the drift was larger than
+//    modelled);
 //  - start once a FIX pair gives the heading from the baseline (not while stopped or turning on the spot);
 //  - report per frame the mode (FIX = outdoor, otherwise indoor), the GNSS used / refused and the innovation.
 #include <optional>
@@ -23,7 +25,8 @@ struct SeamlessSettings {
   double yaw_sigma_per_rad = 0.01;     ///< yaw noise per radian turned [rad/rad]
   double min_sigma_m = 0.001;          ///< per-frame floor of the translation noise [m]
   bool use_fix = true, use_float = true, use_dgps = false, use_single = false;
-  double float_sigma_scale = 2.0;      ///< FLOAT sigmas multiplied by this (its errors are correlated)
+  double float_sigma_scale = 3.0;      ///< FLOAT sigmas multiplied by this (its errors are correlated)
+  double reacquire_after_s = 8.0;      ///< a FIX refused this long after the last accepted one is taken (wrong fixes last 2-6 s) [s]
   double gate_chi2 = 16.27;            ///< Mahalanobis gate (3 DoF, 99.9 %)
   double mode_timeout_s = 1.0;         ///< indoor when no FIX for this long [s]
   BaselineSettings baseline;           ///< for the initial heading
@@ -70,7 +73,8 @@ class SeamlessEstimator {
   std::vector<GnssObservation> queue_;
   std::vector<BaselinePoint> history_;  ///< FIX points before initialisation
   double last_fix_stamp_s_ = -1e300;
-  double distance_since_update_m_ = 0.0;  ///< odometry travel since the last accepted GNSS update
+  double distance_since_update_m_ = 0.0;  ///< odometry travel since the last accepted FIX
+  double last_accepted_fix_s_ = -1e300;
   SeamlessFrameLog log_;
 };
 

@@ -1,0 +1,205 @@
+// The offline trajectory on the tiny survey with an odometry drifting 1 % in scale and 0.05 deg/m in yaw:
+// the paper's short-cover interpolation (12 m bridge) and traverse (115 m expressway), the least-squares
+// adjustment beside them, a wrong-FIX jump, a 30 s outage in open sky, and the adjustment's speed.
+#include "client/positioning/offline_trajectory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <random>
+
+#include "client/positioning/least_squares_adjustment.hpp"
+#include "tests/positioning/tiny_pass.hpp"
+
+namespace rivermap::positioning {
+namespace {
+
+using eval::SectionGroup;
+using test::hRmse;
+using test::TinyPass;
+
+void report(const char* name, const Trajectory& est) {
+  const auto all = test::ate(est), open = test::ate(est, SectionGroup::kOpenSky),
+             shrt = test::ate(est, SectionGroup::kShortCover), lng = test::ate(est, SectionGroup::kLongCover);
+  std::printf("%-22s ATE RMSE h/v [m]: all %.3f/%.3f open %.3f short %.3f long %.3f (max %.3f)\n", name,
+              all.horizontal_m.rmse, all.vertical_m.rmse, open.horizontal_m.rmse, shrt.horizontal_m.rmse,
+              lng.horizontal_m.rmse, lng.horizontal_m.max);
+}
+
+/// The least-squares adjustment is gated against the paper's method with this margin per section: in the long
+/// cover the traverse's two-azimuth rule fits this odometry's linear yaw drift exactly, and the adjustment
+/// (random-walk weights plus one pass-wide scale and yaw-rate bias) comes within a few centimetres of it.
+constexpr double kLsqMargin_m = 0.04;
+
+class positioning_offline : public ::testing::Test {
+ protected:
+  const TinyPass& pass = TinyPass::get();
+  const OdometryTrajectory odo = test::simulateOdometry(pass.gt_lidar, {});
+};
+
+// Under the 12 m bridge the FIX gap is 11.8 s / 30 m (FLOAT before and after the deck), and the true track
+// leaves the constant-speed chord by up to 1.05 m there (lateral wander): the paper's interpolation cannot
+// reach 10 cm on that gap, and the measured figure is gated as it is. The paper method with the straightness
+// check (odometry vs chord) traverses it instead and reaches the 10 cm.
+TEST_F(positioning_offline, ShortCoverInterpolationUnderTheBridge) {
+  const OfflineResult r = interpolateShortCovers(odo, pass.observations, pass.extrinsics);
+  report("interpolation", r.poses);
+  EXPECT_LT(hRmse(r.poses, SectionGroup::kShortCover), 0.60);
+  const OfflineResult paper = paperOfflineTrajectory(odo, pass.observations, pass.extrinsics);
+  EXPECT_LT(hRmse(paper.poses, SectionGroup::kShortCover), 0.10);
+  EXPECT_LT(test::ate(paper.poses, SectionGroup::kShortCover).horizontal_m.max, 0.15);
+}
+
+// On a truly straight, constant-speed gap the interpolation is exact up to the FIX noise.
+TEST(positioning_offline_synthetic, InterpolationIsExactOnAStraightConstantSpeedGap) {
+  Trajectory gt;
+  std::vector<GnssObservation> obs;
+  const Extrinsics ex;  // antenna at the LiDAR
+  for (int i = 0; i <= 200; ++i) {
+    const double t = 0.1 * i;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = rotZ(0.3);
+    T.translation() = Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0.0) * 2.5 * t;
+    gt.push_back({t, T});
+    const bool covered = t > 5.0 && t < 15.0;  // a 25 m gap
+    if (i % 2 == 0 && !covered)
+      obs.push_back({t, T.translation(), 0.02, 0.05, nmea::SolutionKind::kRtkFixed, 2.5});
+  }
+  const OfflineResult r = interpolateShortCovers(test::simulateOdometry(gt, {}), obs, ex);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < gt.size(); ++i)
+    worst = std::max(worst, (r.poses[i].T_map_frame.translation() - gt[i].T_map_frame.translation()).norm());
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST_F(positioning_offline, TraverseOverTheLongCover) {
+  const OfflineResult r = openTraverse(odo, pass.observations, pass.extrinsics);
+  report("traverse", r.poses);
+  EXPECT_LT(hRmse(r.poses, SectionGroup::kLongCover), 0.20);
+  EXPECT_LT(test::ate(r.poses, SectionGroup::kLongCover).vertical_m.rmse, 0.10);
+  // Linear interpolation across the 150 m curved gap is the wrong tool there.
+  const OfflineResult lin = interpolateShortCovers(odo, pass.observations, pass.extrinsics);
+  EXPECT_GT(hRmse(lin.poses, SectionGroup::kLongCover), hRmse(r.poses, SectionGroup::kLongCover));
+}
+
+TEST_F(positioning_offline, PaperMethodAndLeastSquares) {
+  const OfflineResult paper = paperOfflineTrajectory(odo, pass.observations, pass.extrinsics);
+  report("paper (interp+trav)", paper.poses);
+  const auto t0 = std::chrono::steady_clock::now();
+  const LeastSquaresResult lsq = adjustLeastSquares(odo, pass.observations, pass.extrinsics);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report("least squares", lsq.poses);
+  std::printf("least squares: %zu nodes, %zu GNSS, %d iterations, cost %.1f -> %.1f, %.3f s\n", lsq.nodes,
+              lsq.gnss_used, lsq.iterations, lsq.initial_cost, lsq.final_cost, seconds);
+  EXPECT_LT(hRmse(paper.poses), 0.06);
+  EXPECT_LT(hRmse(paper.poses, SectionGroup::kShortCover), 0.10);
+  EXPECT_LT(hRmse(paper.poses, SectionGroup::kLongCover), 0.20);
+  for (SectionGroup g : {SectionGroup::kAll, SectionGroup::kShortCover, SectionGroup::kLongCover})
+    EXPECT_LE(hRmse(lsq.poses, g), hRmse(paper.poses, g) + kLsqMargin_m) << toString(g);
+  EXPECT_LT(test::ate(lsq.poses).vertical_m.rmse, 0.10);
+}
+
+/// The observations with a 1 m wrong-FIX jump (0.8 east, 0.6 north) on the FIX epochs in [from, to) s.
+std::vector<GnssObservation> withWrongFix(std::vector<GnssObservation> obs, double from_s, double to_s,
+                                          std::vector<std::size_t>& changed) {
+  for (std::size_t i = 0; i < obs.size(); ++i)
+    if (obs[i].isFix() && obs[i].stamp_s >= from_s && obs[i].stamp_s < to_s) {
+      obs[i].p_map_antenna += Eigen::Vector3d(0.8, 0.6, 0.0);
+      changed.push_back(i);
+    }
+  return obs;
+}
+
+double worstErrorAt(const Trajectory& est, const std::vector<GnssObservation>& obs, const std::vector<std::size_t>& at) {
+  double worst = 0.0;
+  for (std::size_t i : at) worst = std::max(worst, test::horizontalErrorAt(est, obs[i].stamp_s));
+  return worst;
+}
+
+TEST_F(positioning_offline, WrongFixJumpIsRejectedNotFollowed) {
+  const double t0 = pass.gt_lidar.front().stamp_s;
+  std::vector<std::size_t> changed;
+  const auto obs = withWrongFix(pass.observations, t0 + 40.0, t0 + 44.0, changed);
+  ASSERT_GE(changed.size(), 19u);
+  const std::vector<bool> flags = rejectWrongFix(odo, obs, pass.extrinsics);
+  std::size_t caught = 0, false_alarms = 0;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const bool was_changed = std::find(changed.begin(), changed.end(), i) != changed.end();
+    caught += was_changed && flags[i];
+    false_alarms += !was_changed && flags[i];
+  }
+  const OfflineResult paper = paperOfflineTrajectory(odo, obs, pass.extrinsics);
+  const LeastSquaresResult lsq = adjustLeastSquares(odo, obs, pass.extrinsics);
+  LeastSquaresSettings no_flags;
+  no_flags.exclude_rejected_fix = false;  // the robust loss alone
+  const LeastSquaresResult robust_only = adjustLeastSquares(odo, obs, pass.extrinsics, no_flags);
+  std::printf("wrong FIX: %zu of %zu caught, %zu false alarms; worst error at those epochs: paper %.3f, "
+              "least squares %.3f, robust loss only %.3f m\n", caught, changed.size(), false_alarms,
+              worstErrorAt(paper.poses, obs, changed), worstErrorAt(lsq.poses, obs, changed),
+              worstErrorAt(robust_only.poses, obs, changed));
+  EXPECT_EQ(caught, changed.size());
+  EXPECT_LE(false_alarms, 5u);
+  EXPECT_LT(worstErrorAt(paper.poses, obs, changed), 0.10);
+  EXPECT_LT(worstErrorAt(lsq.poses, obs, changed), 0.10);
+  EXPECT_LT(worstErrorAt(robust_only.poses, obs, changed), 0.10);
+}
+
+TEST_F(positioning_offline, ThirtySecondOutageInOpenSky) {
+  const double t0 = pass.gt_lidar.front().stamp_s;
+  std::vector<GnssObservation> obs;
+  std::vector<std::size_t> lost;
+  for (const GnssObservation& o : pass.observations) {
+    if (o.stamp_s >= t0 + 20.0 && o.stamp_s < t0 + 50.0) {
+      lost.push_back(obs.size());
+      obs.push_back(o);  // kept only to name the epochs below
+      obs.back().kind = nmea::SolutionKind::kNone;
+      continue;
+    }
+    obs.push_back(o);
+  }
+  const OfflineResult paper = paperOfflineTrajectory(odo, obs, pass.extrinsics);
+  const LeastSquaresResult lsq = adjustLeastSquares(odo, obs, pass.extrinsics);
+  const double paper_worst = worstErrorAt(paper.poses, obs, lost), lsq_worst = worstErrorAt(lsq.poses, obs, lost);
+  std::printf("30 s outage (open sky, with the stop and 15 deg turn): worst error paper %.3f, least squares %.3f m\n",
+              paper_worst, lsq_worst);
+  EXPECT_LT(paper_worst, 0.20);
+  EXPECT_LT(lsq_worst, 0.20);
+}
+
+TEST(positioning_offline_synthetic, LeastSquaresOnSevenThousandFramesInUnderASecond) {
+  // A 700 s pass at 2.5 m/s on a gentle S-curve, FIX every 0.2 s except a 60 s cover.
+  Trajectory gt;
+  std::vector<GnssObservation> obs;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  for (int i = 0; i < 7000; ++i) {
+    const double t = 0.1 * i;
+    yaw += 0.1 * 0.004 * std::sin(t / 60.0);
+    p += 0.25 * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = rotZ(yaw);
+    T.translation() = p;
+    gt.push_back({t, T});
+    if (i % 2 == 0 && !(t > 300.0 && t < 360.0))
+      obs.push_back({t, p + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), 0.02, 0.05,
+                     nmea::SolutionKind::kRtkFixed, 2.5});
+  }
+  const OdometryTrajectory odo = test::simulateOdometry(gt, {});
+  const auto t_start = std::chrono::steady_clock::now();
+  const LeastSquaresResult lsq = adjustLeastSquares(odo, obs, Extrinsics{});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  double sum2 = 0.0;
+  for (std::size_t i = 0; i < gt.size(); ++i)
+    sum2 += (lsq.poses[i].T_map_frame.translation() - gt[i].T_map_frame.translation()).head<2>().squaredNorm();
+  std::printf("least squares, 7000 frames: %.3f s, %d iterations, h RMSE %.3f m, scale bias %.4f, yaw bias %.2e rad/m\n",
+              seconds, lsq.iterations, std::sqrt(sum2 / static_cast<double>(gt.size())), lsq.scale_bias,
+              lsq.yaw_bias_rad_per_m);
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_LT(std::sqrt(sum2 / static_cast<double>(gt.size())), 0.05);
+}
+
+}  // namespace
+}  // namespace rivermap::positioning

@@ -95,20 +95,21 @@ void VelodyneDecoder::decodeFiring(const DataPacket& packet, const Firing& firin
   for (int seq = 0; seq < sequences; ++seq) {
     const double sequence_units = first.azimuth + firing.step_units * seq / sequences;
     const double relative = positiveModulo(sequence_units - cut_units, kAzimuthUnits);
-    const double sequence_stamp_s =
-        packet_stamp_s + firingOffset_s(model_, firing.dual, firing.block, seq * per_sequence);
+    const double sequence_offset_s = firingOffset_s(model_, firing.dual, firing.block, seq * per_sequence);
+    const bool wrap = in_sweep_ && last_relative_azimuth_ - relative > kAzimuthUnits / 2;  // not encoder jitter
+    if (wrap) completeSweep(true, *completed_);
     if (!in_sweep_) {
-      startSweep(sequence_stamp_s, false, relative, firing.mode);
-    } else if (last_relative_azimuth_ - relative > kAzimuthUnits / 2) {  // a wrap, not encoder jitter
-      completeSweep(true, *completed_);
-      startSweep(sequence_stamp_s, true, relative, firing.mode);
+      startSweep(packet_stamp_s + sequence_offset_s, wrap, relative, firing.mode);
+      sweep_packet_stamp_s_ = packet_stamp_s;
+      sweep_first_offset_s_ = sequence_offset_s;
     }
     last_relative_azimuth_ = relative;
     if (!counted_in_sweep_) {
       ++sweep_.packets;
       counted_in_sweep_ = true;
     }
-    const double packet_to_sweep_s = packet_stamp_s - sweep_.stamp_s;
+    // Packet stamps and offsets apart, so that the first firing gets t = 0 exactly.
+    const double packet_to_sweep_s = packet_stamp_s - sweep_packet_stamp_s_;
     for (int c = seq * per_sequence; c < (seq + 1) * per_sequence; ++c) {
       const int laser = c % lasers;
       const double offset_s = firingOffset_s(model_, firing.dual, firing.block, c);
@@ -117,7 +118,7 @@ void VelodyneDecoder::decodeFiring(const DataPacket& packet, const Firing& firin
               ? first.azimuth + firing.step_units * (offset_s - block_offset_s) / blockDuration_s(model_)
               : sequence_units;
       const double azimuth_rad = azimuth_units * kUnitsToRad;
-      const auto t_s = static_cast<float>(packet_to_sweep_s + offset_s);
+      const auto t_s = static_cast<float>(packet_to_sweep_s + (offset_s - sweep_first_offset_s_));
       const auto& calibration = calibration_.lasers[static_cast<size_t>(laser)];
       const auto& trig = trig_[static_cast<size_t>(laser)];
       const RawReturn last = first.returns[c];

@@ -99,7 +99,8 @@ class VelodyneDecoder {
   Sweep sweep_;
   bool in_sweep_ = false;
   bool counted_in_sweep_ = false;  ///< the current packet is counted in sweep_.packets
-  std::size_t expected_points_ = 0;  ///< capacity to reserve for the next sweep
+  std::size_t expected_points_ = 0;
+  double sweep_packet_stamp_s_ = 0.0, sweep_first_offset_s_ = 0.0;  ///< the sweep's first firing, in parts  ///< capacity to reserve for the next sweep
   double first_relative_azimuth_ = 0.0, last_relative_azimuth_ = 0.0;  ///< [0.01 deg] past the cut
   std::vector<Sweep>* completed_ = nullptr;
 };

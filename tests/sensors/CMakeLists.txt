@@ -2,3 +2,6 @@
 rivermap_gtest(test_sensors_pcl
   SOURCES velodyne_pcl_test.cpp
   DEPS rivermap::sensors rivermap::pcl)
+rivermap_gtest(test_sensors
+  SOURCES velodyne_decoder_test.cpp velodyne_calibration_test.cpp velodyne_capture_test.cpp
+  DEPS rivermap::sensors PkgConfig::PCAP)

@@ -150,14 +150,8 @@ struct Linearization {
   double cost = 0.0;
 };
 
-/// Every entry, zeros too: the sparsity pattern must stay the same across iterations (analyzed once).
-void addBlock(Linearization& lin, std::size_t a, std::size_t b, const Matrix4d& block) {
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c)
-      lin.triplets.emplace_back(static_cast<int>(4 * a) + r, static_cast<int>(4 * b) + c, block(r, c));
-}
-
-/// Adds J^T W J and J^T W r over the unknowns `idx` (columns of J).
+/// Adds J^T W J and J^T W r over the unknowns `idx` (columns of J). Every entry, zeros too: the sparsity
+/// pattern must stay the same across iterations (analyzed once).
 template <int R, int C>
 void addTerm(Linearization& lin, const std::array<int, C>& idx, const Eigen::Matrix<double, R, C>& J,
              const Eigen::Matrix<double, R, R>& W, const Eigen::Matrix<double, R, 1>& r) {

@@ -1,0 +1,78 @@
+#include "client/odometry/lidar_odometry.hpp"
+
+#include <chrono>
+
+namespace rivermap::odometry {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+
+// T scaled to a fraction of itself (rotation vector and translation scaled alike).
+Eigen::Isometry3d scaleMotion(const Eigen::Isometry3d& T, double fraction) {
+  const Eigen::AngleAxisd rotation(T.rotation());
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::AngleAxisd(rotation.angle() * fraction, rotation.axis()).toRotationMatrix();
+  out.translation() = T.translation() * fraction;
+  return out;
+}
+
+}  // namespace
+
+LidarOdometry::LidarOdometry(const OdometryConfig& config)
+    : config_(config), preprocessor_(config.preprocess), icp_(config.icp), map_(config.map) {}
+
+void LidarOdometry::reset(const Eigen::Isometry3d& T_map_lidar, const Eigen::Isometry3d& motion_per_sweep) {
+  map_.clear();
+  last_two_.clear();
+  start_pose_ = T_map_lidar;
+  seed_motion_ = motion_per_sweep;
+}
+
+Eigen::Isometry3d LidarOdometry::predict(double stamp_s) const {
+  if (last_two_.empty()) return start_pose_;
+  if (last_two_.size() == 1) return last_two_.back().second * seed_motion_;
+  const auto& [t0, T0] = last_two_[0];
+  const auto& [t1, T1] = last_two_[1];
+  const double dt = t1 - t0;
+  if (dt <= 0.0) return T1;
+  return T1 * scaleMotion(T0.inverse() * T1, (stamp_s - t1) / dt);
+}
+
+FrameEstimate LidarOdometry::process(const io::LidarCloud& cloud, double stamp_s, const std::optional<Eigen::Isometry3d>& prior) {
+  FrameEstimate estimate;
+  estimate.stamp_s = stamp_s;
+  // Motion during this sweep from the last frame-to-frame motion (constant velocity).
+  Eigen::Isometry3d motion_over_sweep = seed_motion_;
+  if (last_two_.size() == 2 && last_two_[1].first > last_two_[0].first)
+    motion_over_sweep = scaleMotion(last_two_[0].second.inverse() * last_two_[1].second,
+                                    config_.sweep_duration_s / (last_two_[1].first - last_two_[0].first));
+  auto start = Clock::now();
+  estimate.preprocess = preprocessor_.process(cloud, motion_over_sweep, config_.sweep_duration_s, deskewed_, sampled_);
+  estimate.preprocess_ms = msSince(start);
+
+  estimate.initial_guess = prior ? *prior : predict(stamp_s);
+  estimate.seeded_by_prior = prior.has_value();
+  estimate.T_map_lidar = estimate.initial_guess;
+  start = Clock::now();
+  if (!map_.empty() && !sampled_.empty()) {
+    estimate.icp = icp_.align(sampled_, map_, estimate.initial_guess);
+    estimate.matched = estimate.icp.inliers >= 6;
+    if (estimate.matched) estimate.T_map_lidar = estimate.icp.T_map_sensor;
+  }
+  estimate.register_ms = msSince(start);
+
+  start = Clock::now();
+  to_insert_.clear();
+  for (const auto& p : preprocessor_.mapPoints()) to_insert_.push_back(estimate.T_map_lidar * p);
+  map_.insert(to_insert_);
+  map_.removeFarFrom(estimate.T_map_lidar.translation());
+  estimate.map_ms = msSince(start);
+
+  if (last_two_.size() == 2) last_two_.erase(last_two_.begin());
+  last_two_.emplace_back(stamp_s, estimate.T_map_lidar);
+  return estimate;
+}
+
+}  // namespace rivermap::odometry

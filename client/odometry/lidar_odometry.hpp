@@ -1,0 +1,61 @@
+#pragma once
+// Scan-matching odometry at sensor rate: preprocess (deskew with the motion estimate, sample), match the
+// sweep against the local map with LMedS ICP, seeded by an absolute prior when one is given (GNSS FIX
+// through the lever arm) and by the constant-velocity motion model otherwise, then add it to the map.
+#include <Eigen/Geometry>
+#include <optional>
+#include <vector>
+
+#include "client/odometry/lmeds_icp.hpp"
+#include "client/odometry/local_map.hpp"
+#include "client/odometry/scan_preprocessor.hpp"
+#include "shared/io/lidar_pcd.hpp"
+
+namespace rivermap::odometry {
+
+struct OdometryConfig {
+  PreprocessConfig preprocess;
+  LocalMapConfig map;
+  IcpConfig icp;
+  double sweep_duration_s = 0.1;  ///< 10 Hz sensors
+};
+
+struct FrameEstimate {
+  double stamp_s = 0.0;
+  Eigen::Isometry3d T_map_lidar = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d initial_guess = Eigen::Isometry3d::Identity();
+  bool seeded_by_prior = false;
+  bool matched = false;  ///< false for the first sweep and for sweeps with nothing to match
+  IcpResult icp;
+  PreprocessStats preprocess;
+  double preprocess_ms = 0.0, register_ms = 0.0, map_ms = 0.0;
+};
+
+class LidarOdometry {
+ public:
+  explicit LidarOdometry(const OdometryConfig& config);
+
+  /// Starts (or restarts) at T_map_lidar with an empty map; `motion_per_sweep` (T_previous_current over one
+  /// sweep period) seeds the motion model, e.g. from GNSS, so a start in a degenerate stretch still moves.
+  void reset(const Eigen::Isometry3d& T_map_lidar, const Eigen::Isometry3d& motion_per_sweep = Eigen::Isometry3d::Identity());
+  /// One sweep. `prior` replaces the motion model as the initial guess (GNSS/SLAM seeding).
+  FrameEstimate process(const io::LidarCloud& cloud, double stamp_s, const std::optional<Eigen::Isometry3d>& prior = std::nullopt);
+
+  const LocalMap& map() const { return map_; }
+  /// The deskewed sweep of the last call, sensor frame at its first firing.
+  const std::vector<Eigen::Vector3d>& lastDeskewed() const { return deskewed_; }
+
+ private:
+  Eigen::Isometry3d predict(double stamp_s) const;
+
+  OdometryConfig config_;
+  ScanPreprocessor preprocessor_;
+  LmedsIcp icp_;
+  LocalMap map_;
+  std::vector<Eigen::Vector3d> deskewed_, sampled_, to_insert_;
+  Eigen::Isometry3d start_pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d seed_motion_ = Eigen::Isometry3d::Identity();
+  std::vector<std::pair<double, Eigen::Isometry3d>> last_two_;  ///< the last two estimates, for the motion model
+};
+
+}  // namespace rivermap::odometry

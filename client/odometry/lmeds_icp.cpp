@@ -1,0 +1,144 @@
+#include "client/odometry/lmeds_icp.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rivermap::odometry {
+
+namespace {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+Eigen::Isometry3d expSe3(const Vector6d& delta) {  // first-order translation, exact rotation
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d w = delta.tail<3>();
+  if (w.norm() > 1e-12) T.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  T.translation() = delta.head<3>();
+  return T;
+}
+
+}  // namespace
+
+// Height residual t_z - h (d/dv = R row z) and tilt residual of the up axis, (R e_z).xy, with
+// d(R exp(w) e_z)/dw = R [e_z]x^T restricted to the map's x and y rows.
+void LmedsIcp::addLevelPrior(const Eigen::Isometry3d& T, Eigen::Matrix<double, 6, 6>& H, Eigen::Matrix<double, 6, 1>& b) const {
+  const Eigen::Matrix3d R = T.linear();
+  Eigen::Matrix<double, 1, 6> Jz = Eigen::Matrix<double, 1, 6>::Zero();
+  Jz.leftCols<3>() = R.row(2);
+  const double wz = 1.0 / (config_.level_sigma_m * config_.level_sigma_m);
+  const double rz = T.translation().z() - config_.level_height_m;
+  H += wz * Jz.transpose() * Jz;
+  b += wz * Jz.transpose() * rz;
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();  // w x e_z = (w_y, -w_x, 0)
+  M(0, 1) = 1.0;
+  M(1, 0) = -1.0;
+  const Eigen::Matrix3d dUp = R * M;
+  Eigen::Matrix<double, 2, 6> Jt = Eigen::Matrix<double, 2, 6>::Zero();
+  Jt.rightCols<3>() = dUp.topRows<2>();
+  const Eigen::Vector2d rt = R.col(2).head<2>();
+  const double wt = 1.0 / (config_.level_sigma_rad * config_.level_sigma_rad);
+  H += wt * Jt.transpose() * Jt;
+  b += wt * Jt.transpose() * rt;
+}
+
+IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const LocalMap& map, const Eigen::Isometry3d& initial_guess) {
+  IcpResult result;
+  result.T_map_sensor = initial_guess;
+  if (source.empty() || map.empty()) return result;
+  Eigen::Isometry3d T = initial_guess;
+  const bool plane = config_.metric == IcpMetric::kPointToPlane;
+  for (int iteration = 1; iteration <= config_.max_iterations; ++iteration) {
+    result.iterations = iteration;
+    matched_source_.clear();
+    matched_point_.clear();
+    matched_normal_.clear();
+    residuals_.clear();
+    MapNeighbor neighbor;
+    for (const auto& p : source) {
+      const Eigen::Vector3d q = T * p;
+      if (!map.nearest(q, neighbor)) continue;
+      // Point-to-plane where the map has a plane there, point-to-point elsewhere (edges, poles).
+      matched_source_.push_back(p);
+      matched_point_.push_back(neighbor.point);
+      matched_normal_.push_back(neighbor.normal);
+      const bool use_plane = plane && !neighbor.normal.isZero();
+      residuals_.push_back(use_plane ? std::abs(neighbor.normal.dot(q - neighbor.point)) : (q - neighbor.point).norm());
+    }
+    const std::size_t n = residuals_.size();
+    result.correspondences = n;
+    if (n < 10) return result;
+    // LMedS robust scale from the median squared residual.
+    squared_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) squared_[i] = residuals_[i] * residuals_[i];
+    std::nth_element(squared_.begin(), squared_.begin() + static_cast<std::ptrdiff_t>(n / 2), squared_.end());
+    const double median = squared_[n / 2];
+    const double scale = std::max(config_.min_scale_m, 1.4826 * (1.0 + 5.0 / static_cast<double>(n - 6)) * std::sqrt(median));
+    const double threshold = config_.inlier_sigmas * scale;
+
+    Matrix6d H = Matrix6d::Zero(), H_plane = Matrix6d::Zero();
+    Vector6d b = Vector6d::Zero();
+    std::size_t inliers = 0, planar = 0;
+    double sum_squared = 0.0;
+    const Eigen::Matrix3d R = T.linear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d& p = matched_source_[i];
+      Eigen::Matrix<double, 3, 6> J;  // d(T exp(delta) p) / d delta = R [I, -[p]x]
+      J.leftCols<3>() = R;
+      J.rightCols<3>() = -R * skew(p);
+      const Eigen::Vector3d& normal = matched_normal_[i];
+      const bool has_plane = !normal.isZero();
+      if (has_plane) {  // degeneracy is judged from the planes, whatever the metric
+        const Eigen::Matrix<double, 1, 6> Jn = normal.transpose() * J;
+        H_plane += Jn.transpose() * Jn;
+        ++planar;
+      }
+      if (residuals_[i] > threshold) continue;
+      ++inliers;
+      sum_squared += residuals_[i] * residuals_[i];
+      const Eigen::Vector3d e = T * p - matched_point_[i];
+      if (plane && has_plane) {
+        const Eigen::Matrix<double, 1, 6> Jn = normal.transpose() * J;
+        H += Jn.transpose() * Jn;
+        b += Jn.transpose() * normal.dot(e);
+      } else {
+        H += J.transpose() * J;
+        b += J.transpose() * e;
+      }
+    }
+    result.inliers = inliers;
+    result.inlier_ratio = static_cast<double>(inliers) / static_cast<double>(source.size());
+    result.rmse_m = inliers ? std::sqrt(sum_squared / static_cast<double>(inliers)) : 0.0;
+    result.robust_scale_m = scale;
+    result.degeneracy = analyzeDegeneracy(H_plane, planar, config_.degeneracy);
+    if (inliers < 6) return result;
+    // Prior towards the initial guess: residual = log(T_guess^-1 T) (first order), in the sensor frame.
+    const Eigen::Isometry3d from_guess = initial_guess.inverse() * T;
+    const Eigen::AngleAxisd turned(from_guess.rotation());
+    Vector6d offset;
+    offset << from_guess.translation(), turned.angle() * turned.axis();
+    for (int a = 0; a < 6; ++a) {
+      H(a, a) += config_.prior_information[static_cast<size_t>(a)];
+      b(a) += config_.prior_information[static_cast<size_t>(a)] * offset(a);
+    }
+    if (config_.level_prior) addLevelPrior(T, H, b);
+    Vector6d delta = H.ldlt().solve(-b);
+    if (!delta.allFinite()) return result;
+    if (config_.remap_degenerate) delta = result.degeneracy.projection * delta;
+    T = T * expSe3(delta);
+    result.T_map_sensor = T;
+    if (delta.head<3>().norm() + delta.tail<3>().norm() < config_.convergence_m) {
+      result.converged = true;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace rivermap::odometry

@@ -1,0 +1,67 @@
+#pragma once
+// Scan-to-map ICP with the least-median-of-squares criterion (method step 4): each iteration takes the
+// robust scale from the median squared residual, sigma = 1.4826 (1 + 5 / (n - 6)) sqrt(med r^2)
+// (Rousseeuw & Leroy), and solves with the correspondences within 2.5 sigma: no fixed distance threshold.
+// Point-to-point by default, point-to-plane as an option; Gauss-Newton on SE(3) with the update in the
+// sensor frame (T <- T exp(delta)).
+#include <Eigen/Geometry>
+#include <array>
+#include <vector>
+
+#include "client/odometry/degeneracy.hpp"
+#include "client/odometry/local_map.hpp"
+
+namespace rivermap::odometry {
+
+enum class IcpMetric { kPointToPoint, kPointToPlane };
+
+struct IcpConfig {
+  IcpMetric metric = IcpMetric::kPointToPoint;
+  int max_iterations = 30;
+  double convergence_m = 1e-3;        ///< stop when the update is below this (rotation scaled by 1 m)
+  double inlier_sigmas = 2.5;         ///< inliers: |r| <= inlier_sigmas * robust scale
+  double min_scale_m = 0.01;          ///< the robust scale never drops below the range noise floor
+  bool remap_degenerate = true;       ///< hold degenerate directions at the initial guess
+  /// A weak pull towards the initial guess (motion model or GNSS), per axis of the sensor frame:
+  /// information [1/m^2] for x, y, z and [1/rad^2] for roll, pitch, yaw. It keeps weakly observed
+  /// directions near the prior instead of letting noise walk them; 0 turns it off.
+  std::array<double, 6> prior_information{25.0, 25.0, 25.0, 3000.0, 3000.0, 3000.0};
+  /// A floating boat stays near the water surface and level: when enabled, the sensor's map height is
+  /// pulled to `level_height_m` and its up axis to the map's up axis (the water level comes from the
+  /// manifest or the diagonal LiDAR; heave and the +-3 deg roll/pitch are what the sigmas allow).
+  bool level_prior = false;
+  double level_height_m = 0.0;     ///< map z of the sensor on calm water [m]
+  double level_sigma_m = 0.05;     ///< heave and squat
+  double level_sigma_rad = 0.035;  ///< ~2 deg of roll/pitch
+  DegeneracyConfig degeneracy;
+};
+
+struct IcpResult {
+  Eigen::Isometry3d T_map_sensor = Eigen::Isometry3d::Identity();
+  bool converged = false;
+  int iterations = 0;
+  std::size_t correspondences = 0;
+  std::size_t inliers = 0;
+  double inlier_ratio = 0.0;   ///< inliers / source points
+  double rmse_m = 0.0;         ///< of the inlier residuals
+  double robust_scale_m = 0.0; ///< LMedS sigma at the last iteration
+  DegeneracyReport degeneracy;
+};
+
+/// Registers `source` (sensor frame) against `map`. An empty map or source returns the initial guess
+/// unchanged with converged = false.
+class LmedsIcp {
+ public:
+  explicit LmedsIcp(const IcpConfig& config) : config_(config) {}
+  IcpResult align(const std::vector<Eigen::Vector3d>& source, const LocalMap& map, const Eigen::Isometry3d& initial_guess);
+
+ private:
+  void addLevelPrior(const Eigen::Isometry3d& T, Eigen::Matrix<double, 6, 6>& H, Eigen::Matrix<double, 6, 1>& b) const;
+
+  IcpConfig config_;
+  // Buffers kept across calls: correspondences of the current iteration.
+  std::vector<Eigen::Vector3d> matched_source_, matched_point_, matched_normal_;
+  std::vector<double> residuals_, squared_;
+};
+
+}  // namespace rivermap::odometry

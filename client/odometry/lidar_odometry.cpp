@@ -41,6 +41,12 @@ Eigen::Isometry3d LidarOdometry::predict(double stamp_s) const {
 }
 
 FrameEstimate LidarOdometry::process(const io::LidarCloud& cloud, double stamp_s, const std::optional<Eigen::Isometry3d>& prior) {
+  FrameEstimate estimate = match(cloud, stamp_s, prior);
+  integrate(stamp_s, estimate.T_map_lidar, &estimate);
+  return estimate;
+}
+
+FrameEstimate LidarOdometry::match(const io::LidarCloud& cloud, double stamp_s, const std::optional<Eigen::Isometry3d>& prior) {
   FrameEstimate estimate;
   estimate.stamp_s = stamp_s;
   // Motion during this sweep from the last frame-to-frame motion (constant velocity).
@@ -62,17 +68,22 @@ FrameEstimate LidarOdometry::process(const io::LidarCloud& cloud, double stamp_s
     if (estimate.matched) estimate.T_map_lidar = estimate.icp.T_map_sensor;
   }
   estimate.register_ms = msSince(start);
-
-  start = Clock::now();
-  to_insert_.clear();
-  for (const auto& p : preprocessor_.mapPoints()) to_insert_.push_back(estimate.T_map_lidar * p);
-  map_.insert(to_insert_);
-  map_.removeFarFrom(estimate.T_map_lidar.translation());
-  estimate.map_ms = msSince(start);
-
-  if (last_two_.size() == 2) last_two_.erase(last_two_.begin());
-  last_two_.emplace_back(stamp_s, estimate.T_map_lidar);
   return estimate;
+}
+
+void LidarOdometry::integrate(double stamp_s, const Eigen::Isometry3d& T_map_lidar, FrameEstimate* timing) {
+  const auto start = Clock::now();
+  to_insert_.clear();
+  for (const auto& p : preprocessor_.mapPoints()) to_insert_.push_back(T_map_lidar * p);
+  map_.insert(to_insert_);
+  // Forgetting scans every voxel: do it once a second, not every sweep.
+  if (++frames_since_prune_ >= 10) {
+    map_.removeFarFrom(T_map_lidar.translation());
+    frames_since_prune_ = 0;
+  }
+  if (last_two_.size() == 2) last_two_.erase(last_two_.begin());
+  last_two_.emplace_back(stamp_s, T_map_lidar);
+  if (timing) timing->map_ms = msSince(start);
 }
 
 }  // namespace rivermap::odometry

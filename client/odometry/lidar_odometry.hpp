@@ -41,6 +41,11 @@ class LidarOdometry {
   /// One sweep. `prior` replaces the motion model as the initial guess (GNSS/SLAM seeding).
   FrameEstimate process(const io::LidarCloud& cloud, double stamp_s, const std::optional<Eigen::Isometry3d>& prior = std::nullopt);
 
+  /// The same in two steps, for callers that fuse the match with other sensors before the sweep enters
+  /// the map: match() estimates the pose, integrate() adds the sweep at the pose finally decided on.
+  FrameEstimate match(const io::LidarCloud& cloud, double stamp_s, const std::optional<Eigen::Isometry3d>& prior = std::nullopt);
+  void integrate(double stamp_s, const Eigen::Isometry3d& T_map_lidar, FrameEstimate* timing = nullptr);
+
   const LocalMap& map() const { return map_; }
   /// The deskewed sweep of the last call, sensor frame at its first firing.
   const std::vector<Eigen::Vector3d>& lastDeskewed() const { return deskewed_; }
@@ -55,6 +60,7 @@ class LidarOdometry {
   std::vector<Eigen::Vector3d> deskewed_, sampled_, to_insert_;
   Eigen::Isometry3d start_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d seed_motion_ = Eigen::Isometry3d::Identity();
+  int frames_since_prune_ = 0;
   std::vector<std::pair<double, Eigen::Isometry3d>> last_two_;  ///< the last two estimates, for the motion model
 };
 

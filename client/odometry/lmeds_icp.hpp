@@ -17,7 +17,7 @@ enum class IcpMetric { kPointToPoint, kPointToPlane };
 
 struct IcpConfig {
   IcpMetric metric = IcpMetric::kPointToPoint;
-  int max_iterations = 30;
+  int max_iterations = 6;
   double convergence_m = 1e-3;        ///< stop when the update is below this (rotation scaled by 1 m)
   double inlier_sigmas = 2.5;         ///< inliers: |r| <= inlier_sigmas * robust scale
   double min_scale_m = 0.01;          ///< the robust scale never drops below the range noise floor

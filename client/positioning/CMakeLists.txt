@@ -3,5 +3,5 @@
 # whole pass, wrong-FIX rejection and the online seamless estimator. Pure library code, no I/O.
 rivermap_library(positioning
   SOURCES pose_track.cpp gnss_observation.cpp heading_from_baseline.cpp wrong_fix_rejection.cpp
-          offline_trajectory.cpp least_squares_adjustment.cpp seamless_estimator.cpp
+          offline_trajectory.cpp least_squares_adjustment.cpp seamless_estimator.cpp gnss_seed.cpp
   PUBLIC_DEPS rivermap::core rivermap::nmea rivermap::geo)

@@ -1,1 +1,1 @@
-rivermap_program(rivermap-odometry SOURCES main.cpp DEPS rivermap::odometry rivermap::dataset CLI11::CLI11)
+rivermap_program(rivermap-odometry SOURCES main.cpp DEPS rivermap::pipeline CLI11::CLI11)

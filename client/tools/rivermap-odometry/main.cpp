@@ -1,86 +1,95 @@
-// rivermap-odometry: runs the scan-matching odometry over a dataset pass and writes a TUM trajectory and a
-// per-frame log (mode, degeneracy, inliers, timings).
+// rivermap-odometry: runs the scan-matching odometry over a dataset pass, as conventional SLAM or as
+// GNSS/SLAM, and writes the trajectories (TUM) and a per-frame log (mode, degeneracy, inliers, timings).
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-#include "client/odometry/lidar_odometry.hpp"
+#include "client/pipeline/pass_odometry.hpp"
+#include "client/positioning/least_squares_adjustment.hpp"
+#include "client/positioning/offline_trajectory.hpp"
+#include "client/positioning/seamless_estimator.hpp"
 #include "shared/core/input_error.hpp"
-#include "shared/dataset/pass_dataset.hpp"
 #include "shared/io/atomic_file.hpp"
 #include "shared/io/tum_trajectory.hpp"
+
+namespace {
+
+void writeFrameLog(const std::string& path, const rivermap::pipeline::PassOdometryResult& result) {
+  rivermap::io::AtomicFile log(path);
+  log.stream() << "stamp_s,mode,points,sampled,correspondences,inliers,inlier_ratio,rmse_m,scale_m,iterations,"
+                  "degenerate_x,degenerate_y,degenerate_z,degenerate_roll,degenerate_pitch,degenerate_yaw,"
+                  "preprocess_ms,register_ms,map_ms\n";
+  char line[512];
+  for (const auto& f : result.frames) {
+    const auto& e = f.estimate;
+    const auto& d = e.icp.degeneracy.axis_degenerate;
+    std::snprintf(line, sizeof(line), "%.6f,%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.3f\n",
+                  f.stamp_s, f.seeded_by_gnss ? "gnss" : "odometry", e.preprocess.input, e.preprocess.sampled,
+                  e.icp.correspondences, e.icp.inliers, e.icp.inlier_ratio, e.icp.rmse_m, e.icp.robust_scale_m,
+                  e.icp.iterations, d[0], d[1], d[2], d[3], d[4], d[5], e.preprocess_ms, e.register_ms, e.map_ms);
+    log.stream() << line;
+  }
+  log.commit();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);  // keep sweep buffers in the heap between frames
   mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
-  CLI::App app{"rivermap-odometry: LiDAR scan-matching odometry (LMedS ICP against a local voxel map) over a\n"
-               "dataset pass (docs/dataset-format.md). Writes T_map_lidar per sweep as TUM and a per-frame CSV log."};
-  std::string pass_dir, lidar = "vlp32c", out = "odometry.tum", log_path, metric = "point-to-point";
-  std::size_t max_frames = 0, first_frame = 0;
-  bool start_at_truth = true, band = false, no_remap = false, level = true;
-  int sampled_points = 1500;
+  CLI::App app{
+      "rivermap-odometry: LiDAR scan-matching odometry (LMedS ICP against a local voxel map) over a dataset pass\n"
+      "(docs/dataset-format.md). --mode gnss-slam seeds every sweep bracketed by RTK FIX epochs with the antenna\n"
+      "position through the lever arm (the paper's GNSS/SLAM); --mode conventional uses GNSS only for the start.\n"
+      "Writes T_map_lidar per sweep as TUM, a per-frame CSV log, and optionally the offline trajectories\n"
+      "(paper: short covers interpolated, long covers as traverses; least squares over the pass) and the online\n"
+      "seamless estimate. Score them with rivermap-eval."};
+  std::string pass_dir, out = "odometry.tum", log_path, metric = "point-to-point", mode = "gnss-slam";
+  std::string paper_out, adjusted_out, online_out;
+  rivermap::pipeline::PassOdometryConfig config;
+  bool band = false, no_remap = false, level = true;
   app.add_option("pass", pass_dir, "dataset pass folder")->required();
-  app.add_option("--lidar", lidar, "which LiDAR of the pass")->capture_default_str();
-  app.add_option("-o,--out", out, "TUM trajectory to write")->capture_default_str();
-  app.add_option("--log", log_path, "per-frame CSV log to write (default: <out>.csv)");
-  app.add_option("--metric", metric, "point-to-point or point-to-plane")->capture_default_str()
+  app.add_option("--lidar", config.lidar, "which LiDAR of the pass")->capture_default_str();
+  app.add_option("--mode", mode, "gnss-slam or conventional")->capture_default_str()
+      ->check(CLI::IsMember({"gnss-slam", "conventional"}));
+  app.add_option("--metric", metric, "point-to-point (the paper's default) or point-to-plane")->capture_default_str()
       ->check(CLI::IsMember({"point-to-point", "point-to-plane"}));
-  app.add_option("--first", first_frame, "first frame index");
-  app.add_option("--frames", max_frames, "number of frames (0: all)");
-  app.add_flag("!--no-truth-start", start_at_truth, "start at identity instead of the ground-truth first pose");
-  app.add_flag("!--no-level", level, "no water-level prior (height and tilt of a floating boat)");
-  app.add_flag("--no-remap", no_remap, "do not hold degenerate directions at the initial guess");
-  app.add_option("--points", sampled_points, "points sampled per sweep for matching")->capture_default_str();
+  app.add_option("-o,--out", out, "TUM trajectory of the scan matching")->capture_default_str();
+  app.add_option("--log", log_path, "per-frame CSV log (default: <out>.csv)");
+  app.add_option("--paper", paper_out, "also write the paper's offline trajectory (interpolation + traverse)");
+  app.add_option("--adjusted", adjusted_out, "also write the least-squares adjusted trajectory");
+  app.add_option("--online", online_out, "also write the online seamless estimate");
+  app.add_option("--first", config.first_frame, "first frame index");
+  app.add_option("--frames", config.max_frames, "number of frames (0: all)");
+  app.add_option("--points", config.odometry.preprocess.max_sampled_points, "points sampled per sweep")->capture_default_str();
   app.add_flag("--height-band", band, "match only points within -0.5..0.5 m of the sensor (the paper's band)");
+  app.add_flag("--no-remap", no_remap, "do not hold degenerate directions at the prior");
+  app.add_flag("!--no-level", level, "no water-level prior (height and tilt of a floating boat)");
   CLI11_PARSE(app, argc, argv);
   try {
+    config.mode = mode == "conventional" ? rivermap::pipeline::Mode::kConventional : rivermap::pipeline::Mode::kGnssSlam;
+    config.odometry.icp.metric = metric == "point-to-plane" ? rivermap::odometry::IcpMetric::kPointToPlane
+                                                            : rivermap::odometry::IcpMetric::kPointToPoint;
+    config.odometry.preprocess.use_height_band = band;
+    config.odometry.icp.remap_degenerate = !no_remap;
+    config.level_prior = level;
     const auto pass = rivermap::dataset::PassDataset::open(pass_dir);
-    const auto& frames = pass.frames(lidar);
-    rivermap::odometry::OdometryConfig config;
-    config.icp.metric = metric == "point-to-plane" ? rivermap::odometry::IcpMetric::kPointToPlane
-                                                   : rivermap::odometry::IcpMetric::kPointToPoint;
-    config.preprocess.use_height_band = band;
-    config.preprocess.max_sampled_points = sampled_points;
-    config.icp.remap_degenerate = !no_remap;
-    config.icp.level_prior = level;
-    config.icp.level_height_m = pass.manifest().water_level_m + pass.manifest().lidar(lidar).T_body_sensor.translation().z();
-    config.sweep_duration_s = 1.0 / pass.manifest().lidar(lidar).rate_hz;
-    rivermap::odometry::LidarOdometry odometry(config);
-    if (start_at_truth && !pass.manifest().lidar(lidar).ground_truth.empty()) {
-      const auto truth = pass.lidarGroundTruth(lidar);
-      if (first_frame + 1 < truth.size())
-        odometry.reset(truth[first_frame].T_map_frame,
-                       truth[first_frame].T_map_frame.inverse() * truth[first_frame + 1].T_map_frame);
-    }
-    const std::size_t end = max_frames ? std::min(frames.size(), first_frame + max_frames) : frames.size();
-    rivermap::Trajectory trajectory;
-    rivermap::io::AtomicFile log(log_path.empty() ? out + ".csv" : log_path);
-    log.stream() << "stamp_s,points,sampled,correspondences,inliers,inlier_ratio,rmse_m,scale_m,iterations,"
-                    "degenerate_x,degenerate_y,degenerate_z,degenerate_roll,degenerate_pitch,degenerate_yaw,"
-                    "preprocess_ms,register_ms,map_ms\n";
-    rivermap::io::LidarCloud cloud;
-    double total_ms = 0.0;
-    for (std::size_t i = first_frame; i < end; ++i) {
-      pass.loadFrame(lidar, i, cloud);
-      const auto e = odometry.process(cloud, frames[i].stamp_s);
-      trajectory.push_back({e.stamp_s, e.T_map_lidar});
-      total_ms += e.preprocess_ms + e.register_ms + e.map_ms;
-      char line[512];
-      const auto& d = e.icp.degeneracy.axis_degenerate;
-      std::snprintf(line, sizeof(line), "%.6f,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.3f\n",
-                    e.stamp_s, e.preprocess.input, e.preprocess.sampled, e.icp.correspondences, e.icp.inliers,
-                    e.icp.inlier_ratio, e.icp.rmse_m, e.icp.robust_scale_m, e.icp.iterations, d[0], d[1], d[2], d[3],
-                    d[4], d[5], e.preprocess_ms, e.register_ms, e.map_ms);
-      log.stream() << line;
-      if ((i - first_frame) % 200 == 0)
-        std::fprintf(stderr, "\r  frame %zu / %zu", i - first_frame, end - first_frame);
-    }
-    std::fprintf(stderr, "\r  %zu frames, %.2f ms per frame (%.0f frames/s)\n", end - first_frame,
-                 total_ms / static_cast<double>(std::max<std::size_t>(1, end - first_frame)),
-                 1e3 * static_cast<double>(end - first_frame) / std::max(1e-9, total_ms));
-    rivermap::io::writeTum(out, trajectory);
-    log.commit();
+    const auto result = rivermap::pipeline::runPassOdometry(pass, config, [](std::size_t done, std::size_t total) {
+      if (done % 200 == 0 || done == total) std::fprintf(stderr, "\r  frame %zu / %zu", done, total);
+    });
+    const std::size_t n = result.frames.size();
+    std::fprintf(stderr, "\n  %zu frames, %.2f ms per frame (%.0f frames/s)\n", n, result.total_ms / static_cast<double>(std::max<std::size_t>(1, n)),
+                 1e3 * static_cast<double>(n) / std::max(1e-9, result.total_ms));
+    rivermap::io::writeTum(out, result.trajectory);
+    writeFrameLog(log_path.empty() ? out + ".csv" : log_path, result);
+    const auto odometry = rivermap::pipeline::asOdometry(result.trajectory);
+    if (!paper_out.empty())
+      rivermap::io::writeTum(paper_out, rivermap::positioning::paperOfflineTrajectory(odometry, result.gnss, result.extrinsics).poses);
+    if (!adjusted_out.empty())
+      rivermap::io::writeTum(adjusted_out, rivermap::positioning::adjustLeastSquares(odometry, result.gnss, result.extrinsics).poses);
+    if (!online_out.empty())
+      rivermap::io::writeTum(online_out, rivermap::positioning::runSeamless(odometry, result.gnss, result.extrinsics).poses);
     return 0;
   } catch (const rivermap::InputError& error) {
     std::fprintf(stderr, "rivermap-odometry: %s\n", error.what());

@@ -1,0 +1,40 @@
+#include "client/positioning/gnss_seed.hpp"
+
+#include <algorithm>
+
+#include "client/positioning/heading_from_baseline.hpp"
+
+namespace rivermap::positioning {
+
+std::optional<Eigen::Vector3d> lidarPositionFromFix(const std::vector<GnssObservation>& observations, double stamp_s,
+                                                    const Eigen::Matrix3d& R_map_lidar, const Extrinsics& extrinsics,
+                                                    const SeedSettings& settings) {
+  const auto after = std::lower_bound(observations.begin(), observations.end(), stamp_s,
+                                      [](const GnssObservation& o, double t) { return o.stamp_s < t; });
+  if (after == observations.end() || after == observations.begin()) return std::nullopt;
+  const GnssObservation& a = *std::prev(after);
+  const GnssObservation& b = *after;
+  if (!a.isFix() || !b.isFix() || b.stamp_s - a.stamp_s > settings.max_epoch_gap_s) return std::nullopt;
+  const double u = (stamp_s - a.stamp_s) / (b.stamp_s - a.stamp_s);
+  const Eigen::Vector3d p_map_antenna = a.p_map_antenna + u * (b.p_map_antenna - a.p_map_antenna);
+  return p_map_antenna - R_map_lidar * extrinsics.antennaInLidar_m();
+}
+
+std::optional<Eigen::Isometry3d> startPoseFromFix(const std::vector<GnssObservation>& observations,
+                                                  const Extrinsics& extrinsics, double* stamp_s) {
+  std::vector<BaselinePoint> history;
+  for (const auto& o : observations) {
+    if (!o.isFix()) {
+      history.clear();  // a baseline across a cover would mix two stretches of river
+      continue;
+    }
+    history.push_back({o.stamp_s, o.p_map_antenna, o.sigma_horizontal_m, o.speed_mps, std::nullopt});
+    const BaselineHeading heading = latestBaselineHeading(history);
+    if (!heading.valid) continue;
+    if (stamp_s) *stamp_s = o.stamp_s;
+    return initialLidarPose(o.p_map_antenna, heading.heading_rad, extrinsics.T_body_antenna, extrinsics.T_body_lidar);
+  }
+  return std::nullopt;
+}
+
+}  // namespace rivermap::positioning

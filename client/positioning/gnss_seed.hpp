@@ -1,0 +1,29 @@
+#pragma once
+// GNSS seeding of the scan matching (method steps 2 and 4): where RTK FIX epochs bracket a sweep, the LiDAR
+// position at the sweep's stamp comes from the antenna (interpolated between the two epochs) through the
+// lever arm; the start pose of a pass from the first FIX epochs and the heading of their baseline.
+#include <Eigen/Geometry>
+#include <optional>
+#include <vector>
+
+#include "client/positioning/gnss_observation.hpp"
+#include "client/positioning/pose_track.hpp"
+
+namespace rivermap::positioning {
+
+struct SeedSettings {
+  double max_epoch_gap_s = 0.25;  ///< both bracketing FIX epochs within this of each other (5 Hz: 0.2 s)
+};
+
+/// LiDAR position in the map at `stamp_s`, with the LiDAR's orientation `R_map_lidar` for the lever arm;
+/// nullopt unless two FIX epochs bracket the stamp. `observations` must be sorted by time.
+std::optional<Eigen::Vector3d> lidarPositionFromFix(const std::vector<GnssObservation>& observations, double stamp_s,
+                                                    const Eigen::Matrix3d& R_map_lidar, const Extrinsics& extrinsics,
+                                                    const SeedSettings& settings = {});
+
+/// T_map_lidar at the first FIX epoch whose baseline heading is valid (moving, not turning on the spot),
+/// level (roll = pitch = 0); nullopt when the pass has no such epoch. `stamp_s` receives its time.
+std::optional<Eigen::Isometry3d> startPoseFromFix(const std::vector<GnssObservation>& observations,
+                                                  const Extrinsics& extrinsics, double* stamp_s = nullptr);
+
+}  // namespace rivermap::positioning

@@ -25,7 +25,7 @@ struct IcpConfig {
   /// A weak pull towards the initial guess (motion model or GNSS), per axis of the sensor frame:
   /// information [1/m^2] for x, y, z and [1/rad^2] for roll, pitch, yaw. It keeps weakly observed
   /// directions near the prior instead of letting noise walk them; 0 turns it off.
-  std::array<double, 6> prior_information{25.0, 25.0, 25.0, 3000.0, 3000.0, 3000.0};
+  std::array<double, 6> prior_information{6.0, 6.0, 6.0, 750.0, 750.0, 750.0};
   /// A floating boat stays near the water surface and level: when enabled, the sensor's map height is
   /// pulled to `level_height_m` and its up axis to the map's up axis (the water level comes from the
   /// manifest or the diagonal LiDAR; heave and the +-3 deg roll/pitch are what the sigmas allow).

@@ -13,12 +13,16 @@ void LocalMap::insert(const std::vector<Eigen::Vector3d>& points) {
   const double min_spacing2 = config_.min_point_spacing_m * config_.min_point_spacing_m;
   for (const auto& p : points) {
     Voxel& voxel = voxels_[voxelOf(p, inverse_size_)];
-    if (static_cast<int>(voxel.points.size()) >= config_.max_points_per_voxel) continue;
     bool crowded = false;
     for (const auto& q : voxel.points) crowded = crowded || (q - p).squaredNorm() < min_spacing2;
     if (crowded) continue;
     if (voxel.points.capacity() == 0) voxel.points.reserve(static_cast<size_t>(config_.max_points_per_voxel));
-    voxel.points.push_back(p);
+    if (static_cast<int>(voxel.points.size()) < config_.max_points_per_voxel) {
+      voxel.points.push_back(p);
+    } else {  // full: the newest point replaces the oldest, so the map follows the latest (corrected) poses
+      voxel.points[voxel.oldest] = p;
+      voxel.oldest = (voxel.oldest + 1) % voxel.points.size();
+    }
     if (voxel.points.size() >= 5) refreshNormal(voxel);
   }
 }

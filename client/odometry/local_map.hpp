@@ -1,6 +1,6 @@
 #pragma once
 // The local map that scans are matched against: a voxel hash of recent points in the odometry (or map)
-// frame, a few points per voxel, forgetting voxels far from the boat. Each voxel keeps a plane normal for
+// frame, a few points per voxel (a full voxel replaces its oldest point), forgetting voxels far from the boat. Each voxel keeps a plane normal for
 // point-to-plane matching, refreshed when its points change.
 #include <Eigen/Core>
 #include <unordered_map>
@@ -40,6 +40,7 @@ class LocalMap {
  private:
   struct Voxel {
     std::vector<Eigen::Vector3d> points;
+    std::size_t oldest = 0;  ///< where the next point goes once the voxel is full
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   };
   static void refreshNormal(Voxel& voxel);

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
       "Writes T_map_lidar per sweep as TUM, a per-frame CSV log, and optionally the offline trajectories\n"
       "(paper: short covers interpolated, long covers as traverses; least squares over the pass) and the online\n"
       "seamless estimate. Score them with rivermap-eval."};
-  std::string pass_dir, out = "odometry.tum", log_path, metric = "point-to-point", mode = "gnss-slam";
+  std::string pass_dir, out = "odometry.tum", log_path, metric = "point-to-plane", mode = "gnss-slam";
   std::string paper_out, adjusted_out, online_out;
   rivermap::pipeline::PassOdometryConfig config;
   bool band = false, no_remap = false, level = true;
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   app.add_option("--lidar", config.lidar, "which LiDAR of the pass")->capture_default_str();
   app.add_option("--mode", mode, "gnss-slam or conventional")->capture_default_str()
       ->check(CLI::IsMember({"gnss-slam", "conventional"}));
-  app.add_option("--metric", metric, "point-to-point (the paper's default) or point-to-plane")->capture_default_str()
+  app.add_option("--metric", metric, "point-to-plane, or point-to-point (the paper's choice; less accurate here)")->capture_default_str()
       ->check(CLI::IsMember({"point-to-point", "point-to-plane"}));
   app.add_option("-o,--out", out, "TUM trajectory of the scan matching")->capture_default_str();
   app.add_option("--log", log_path, "per-frame CSV log (default: <out>.csv)");

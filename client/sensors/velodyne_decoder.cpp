@@ -50,6 +50,12 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
                      std::string(toString(model_)) + " has " + std::to_string(laserCount(model_)));
   for (const auto& laser : calibration_.lasers)
     trig_.push_back({std::cos(laser.vert_correction_rad), std::sin(laser.vert_correction_rad), laser.rot_correction_rad});
+  const int sequences = sequencesPerBlock(model_);
+  for (int c = 0; c < kChannelsPerBlock; ++c) {
+    channel_fraction_[c] = settings_.azimuth == AzimuthModel::kPerLaserTiming
+                               ? (firingOffset_s(model_, false, 0, c) - firingOffset_s(model_, false, 0, 0)) / blockDuration_s(model_)
+                               : static_cast<double>(c / (kChannelsPerBlock / sequences)) / sequences;
+  }
 }
 
 PacketStatus VelodyneDecoder::addPacket(const std::uint8_t* data, std::size_t size, double packet_stamp_s,
@@ -78,6 +84,13 @@ PacketStatus VelodyneDecoder::addPacket(const std::uint8_t* data, std::size_t si
   const bool dual = *mode == ReturnMode::kDual;
   const int step = dual ? 2 : 1;
   const double step_units = meanBlockStep_units(*packet, step);
+  // Each channel's azimuth past its block's, less its rot_correction, is the same in every block of a packet:
+  // its sine and cosine once per packet, and per return only the angle sum with the block's azimuth.
+  for (int c = 0; c < kChannelsPerBlock; ++c) {
+    const double delta_rad = step_units * channel_fraction_[c] * kUnitsToRad - trig_[static_cast<size_t>(c % laserCount(model_))].rot_rad;
+    channel_sin_[c] = std::sin(delta_rad);
+    channel_cos_[c] = std::cos(delta_rad);
+  }
   for (int b = 0; b < kBlocksPerPacket; b += step) decodeFiring(*packet, Firing{b, dual, step_units, *mode}, packet_stamp_s);
   completed_ = nullptr;
   return PacketStatus::kDecoded;
@@ -89,7 +102,8 @@ void VelodyneDecoder::decodeFiring(const DataPacket& packet, const Firing& firin
   const int lasers = laserCount(model_);
   const RawBlock& first = packet.blocks[firing.block];
   const RawBlock* second = firing.dual ? &packet.blocks[firing.block + 1] : nullptr;
-  const double block_offset_s = firingOffset_s(model_, firing.dual, firing.block, 0);
+  const double block_rad = first.azimuth * kUnitsToRad;
+  const double sin_block = std::sin(block_rad), cos_block = std::cos(block_rad);
   const double cut_units = settings_.cut_azimuth_deg * 100.0;
 
   for (int seq = 0; seq < sequences; ++seq) {
@@ -113,31 +127,28 @@ void VelodyneDecoder::decodeFiring(const DataPacket& packet, const Firing& firin
     for (int c = seq * per_sequence; c < (seq + 1) * per_sequence; ++c) {
       const int laser = c % lasers;
       const double offset_s = firingOffset_s(model_, firing.dual, firing.block, c);
-      const double azimuth_units =
-          settings_.azimuth == AzimuthModel::kPerLaserTiming
-              ? first.azimuth + firing.step_units * (offset_s - block_offset_s) / blockDuration_s(model_)
-              : sequence_units;
-      const double azimuth_rad = azimuth_units * kUnitsToRad;
+      const Direction azimuth{sin_block * channel_cos_[c] + cos_block * channel_sin_[c],
+                              cos_block * channel_cos_[c] - sin_block * channel_sin_[c]};
       const auto t_s = static_cast<float>(packet_to_sweep_s + (offset_s - sweep_first_offset_s_));
       const auto& calibration = calibration_.lasers[static_cast<size_t>(laser)];
       const auto& trig = trig_[static_cast<size_t>(laser)];
       const RawReturn last = first.returns[c];
       if (!second) {
-        emit(calibration, trig, last, azimuth_rad, t_s);
+        emit(calibration, trig, last, azimuth, t_s);
         continue;
       }
       const RawReturn other = second->returns[c];
       switch (settings_.dual) {
-        case DualReturns::kLast: emit(calibration, trig, last, azimuth_rad, t_s); break;
+        case DualReturns::kLast: emit(calibration, trig, last, azimuth, t_s); break;
         case DualReturns::kStrongest:
-          emit(calibration, trig, other.reflectivity >= last.reflectivity ? other : last, azimuth_rad, t_s);
+          emit(calibration, trig, other.reflectivity >= last.reflectivity ? other : last, azimuth, t_s);
           break;
         case DualReturns::kBoth:
-          emit(calibration, trig, last, azimuth_rad, t_s);
+          emit(calibration, trig, last, azimuth, t_s);
           if (other.distance == last.distance) {
             ++stats_.duplicate_dual;
           } else {
-            emit(calibration, trig, other, azimuth_rad, t_s);
+            emit(calibration, trig, other, azimuth, t_s);
           }
           break;
       }
@@ -145,7 +156,7 @@ void VelodyneDecoder::decodeFiring(const DataPacket& packet, const Firing& firin
   }
 }
 
-void VelodyneDecoder::emit(const LaserCalibration& laser, const LaserTrig& trig, RawReturn raw, double azimuth_rad,
+void VelodyneDecoder::emit(const LaserCalibration& laser, const LaserTrig& trig, RawReturn raw, Direction azimuth,
                            float t_s) {
   ++stats_.returns;
   if (raw.distance == 0) {
@@ -157,8 +168,7 @@ void VelodyneDecoder::emit(const LaserCalibration& laser, const LaserTrig& trig,
     ++stats_.out_of_range;
     return;
   }
-  const double a = azimuth_rad - trig.rot_rad;
-  const double sin_a = std::sin(a), cos_a = std::cos(a);
+  const double sin_a = azimuth.sin, cos_a = azimuth.cos;
   const double vo = laser.vert_offset_correction_m, ho = laser.horiz_offset_correction_m;
   double d_x = d, d_y = d;  // ROS's two-point correction uses a different distance along each axis
   if (laser.two_pt_correction_available) {

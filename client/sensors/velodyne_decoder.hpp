@@ -85,9 +85,12 @@ class VelodyneDecoder {
     double cos_vert, sin_vert, rot_rad;
   };
   struct Firing;
+  struct Direction {
+    double sin, cos;  ///< of the clockwise azimuth less the laser's rot_correction
+  };
 
   void decodeFiring(const DataPacket& packet, const Firing& firing, double packet_stamp_s);
-  void emit(const LaserCalibration& laser, const LaserTrig& trig, RawReturn raw, double azimuth_rad, float t_s);
+  void emit(const LaserCalibration& laser, const LaserTrig& trig, RawReturn raw, Direction azimuth, float t_s);
   void startSweep(double stamp_s, bool at_cut, double relative_azimuth, ReturnMode mode);
   void completeSweep(bool at_cut, std::vector<Sweep>& completed);
 
@@ -95,6 +98,8 @@ class VelodyneDecoder {
   VelodyneCalibration calibration_;
   DecoderSettings settings_;
   std::vector<LaserTrig> trig_;
+  double channel_fraction_[kChannelsPerBlock] = {};  ///< of the block step, at which each channel fires
+  double channel_sin_[kChannelsPerBlock] = {}, channel_cos_[kChannelsPerBlock] = {};  ///< this packet's
   DecoderStats stats_;
   Sweep sweep_;
   bool in_sweep_ = false;

@@ -8,3 +8,21 @@ add_test(NAME bench_sim_smoke COMMAND bench_sim --scenario tiny --frames 2 --bas
 rivermap_program(bench_velodyne SOURCES bench_velodyne.cpp DEPS rivermap::sensors rivermap::pcl PkgConfig::PCAP CLI11::CLI11)
 target_compile_definitions(bench_velodyne PRIVATE RIVERMAP_REAL_DATA_DIR="${RIVERMAP_REAL_DATA_DIR}")
 add_test(NAME sensors_bench_velodyne_smoke COMMAND bench_velodyne --packets 2000 --runs 1)
+
+# Odometry: rivermap's LidarOdometry against PCL's IterativeClosestPoint on the same preloaded sweeps, e.g.
+#   build/bin/bench_odometry --pass out/demo/survey --frames 600
+# rivermap::pcl carries PCL's common and io only; ICP needs registration, search and kdtree (same install).
+find_library(RIVERMAP_PCL_REGISTRATION pcl_registration REQUIRED)
+find_library(RIVERMAP_PCL_SEARCH pcl_search REQUIRED)
+find_library(RIVERMAP_PCL_KDTREE pcl_kdtree REQUIRED)
+rivermap_program(bench_odometry SOURCES bench_odometry.cpp
+  DEPS rivermap::odometry rivermap::dataset rivermap::pcl CLI11::CLI11
+       ${RIVERMAP_PCL_REGISTRATION} ${RIVERMAP_PCL_SEARCH} ${RIVERMAP_PCL_KDTREE})
+# Smoke run on 5 s of the tiny survey it generates itself (~1 s), so the benchmark keeps building and working.
+add_test(NAME odometry_bench_tiny_data
+  COMMAND rivermap-sim --scenario tiny --pass survey --duration 5 -o "${CMAKE_CURRENT_BINARY_DIR}/bench_tiny")
+set_tests_properties(odometry_bench_tiny_data PROPERTIES FIXTURES_SETUP odometry_bench_tiny)
+add_test(NAME odometry_bench_smoke
+  COMMAND bench_odometry --pass "${CMAKE_CURRENT_BINARY_DIR}/bench_tiny/survey" --frames 40)
+set_tests_properties(odometry_bench_smoke PROPERTIES FIXTURES_REQUIRED odometry_bench_tiny
+  PASS_REGULAR_EXPRESSION "PCL IterativeClosestPoint")

@@ -1,0 +1,183 @@
+// LidarOdometry over the first 15 s of the tiny survey (open sky, then a monotonous revetment), generated once
+// per test program with LiDAR. Started at the ground truth's first pose with the true motion per sweep, as
+// conventional SLAM (no GNSS at all). Robustness: spike noise, an empty sweep, NaN points.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <random>
+
+#include "client/odometry/lidar_odometry.hpp"
+#include "shared/dataset/pass_dataset.hpp"
+#include "shared/sim/pass_generator.hpp"
+#include "shared/sim/world_builder.hpp"
+#include "shared/sim/world_json.hpp"
+
+namespace rivermap::odometry {
+namespace {
+
+constexpr double kPassSeconds = 15.0;
+
+class ShortPass {
+ public:
+  static const ShortPass& get() {
+    static const ShortPass pass;
+    return pass;
+  }
+  dataset::PassDataset dataset;
+  Trajectory truth;  ///< T_map_vlp32c per sweep
+
+ private:
+  ShortPass() : dataset(generate()) { truth = dataset.lidarGroundTruth("vlp32c"); }
+  ~ShortPass() { std::filesystem::remove_all(root()); }
+  static std::filesystem::path root() {
+    return std::filesystem::temp_directory_path() / ("rivermap_odometry_" + std::to_string(::getpid()));
+  }
+  static dataset::PassDataset generate() {
+    std::filesystem::remove_all(root());
+    std::filesystem::create_directories(root());
+    const sim::ScenarioConfig scenario = sim::loadScenario("tiny");
+    const sim::World world = sim::buildWorld(scenario);
+    sim::writeWorldJson(root() / "world.json", world, {"survey", "navigation"});
+    sim::GenerateOptions options;
+    options.max_duration_s = kPassSeconds;
+    return dataset::PassDataset::open(sim::generatePass(scenario, world, 0, root(), options).folder);
+  }
+};
+
+struct OdometryRun {
+  std::vector<FrameEstimate> frames;
+  std::vector<double> horizontal_error_m;  ///< per frame, against the truth
+  double final_error_m = 0.0, max_error_m = 0.0;
+};
+
+using CloudEdit = std::function<void(std::size_t frame, io::LidarCloud&)>;
+
+OdometryConfig odometryConfig() {
+  OdometryConfig config;  // the library's defaults: point-to-point, remapping on, no level prior
+  config.sweep_duration_s = 1.0 / ShortPass::get().dataset.manifest().lidar("vlp32c").rate_hz;
+  return config;
+}
+
+OdometryRun runOdometry(const CloudEdit& edit = {}) {
+  const ShortPass& pass = ShortPass::get();
+  const auto& frames = pass.dataset.frames("vlp32c");
+  const Trajectory& truth = pass.truth;
+  EXPECT_EQ(frames.size(), truth.size());
+  EXPECT_GE(frames.size(), 140u);
+  LidarOdometry odometry(odometryConfig());
+  odometry.reset(truth[0].T_map_frame, truth[0].T_map_frame.inverse() * truth[1].T_map_frame);
+  OdometryRun run;
+  io::LidarCloud cloud;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    pass.dataset.loadFrame("vlp32c", i, cloud);
+    if (edit) edit(i, cloud);
+    run.frames.push_back(odometry.process(cloud, frames[i].stamp_s));
+    const double e = (run.frames.back().T_map_lidar.translation() - truth[i].T_map_frame.translation()).head<2>().norm();
+    run.horizontal_error_m.push_back(e);
+    run.max_error_m = std::max(run.max_error_m, e);
+  }
+  run.final_error_m = run.horizontal_error_m.back();
+  return run;
+}
+
+const OdometryRun& cleanRun() {
+  static const OdometryRun run = runOdometry();
+  return run;
+}
+
+double travelled() {
+  const Trajectory& t = ShortPass::get().truth;
+  double d = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) d += (t[i].T_map_frame.translation() - t[i - 1].T_map_frame.translation()).norm();
+  return d;
+}
+
+TEST(odometry_pipeline, FinalHorizontalErrorAfterFifteenSecondsIsBounded) {
+  const OdometryRun& run = cleanRun();
+  std::printf("[ pipeline ] clean: %.1f m travelled, final horizontal error %.3f m, max %.3f m\n", travelled(),
+              run.final_error_m, run.max_error_m);
+  EXPECT_GT(travelled(), 30.0);
+  // Measured 0.42 m final, 0.66 m max over 39.6 m (conventional SLAM, library defaults): drift, bounded at ~2 %.
+  EXPECT_LT(run.final_error_m, 0.80);
+  EXPECT_LT(run.max_error_m, 1.20);
+  std::size_t matched = 0;
+  for (std::size_t i = 1; i < run.frames.size(); ++i) matched += run.frames[i].matched ? 1 : 0;
+  EXPECT_EQ(matched, run.frames.size() - 1);  // every sweep after the first is matched
+  EXPECT_FALSE(run.frames.front().matched);
+}
+
+// 5 % of each sweep's returns become spikes: the same ray at a random range.
+TEST(odometry_pipeline, FivePercentSpikeNoiseKeepsTheErrorBounded) {
+  std::mt19937 rng(31);
+  const OdometryRun run = runOdometry([&](std::size_t, io::LidarCloud& cloud) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0), range(1.0, 150.0);
+    for (auto& p : cloud) {
+      if (unit(rng) >= 0.05) continue;
+      const Eigen::Vector3f ray = Eigen::Vector3f(p.x, p.y, p.z).normalized() * static_cast<float>(range(rng));
+      if (!ray.allFinite()) continue;
+      p.x = ray.x(), p.y = ray.y(), p.z = ray.z();
+    }
+  });
+  std::printf("[ pipeline ] 5%% spikes: final horizontal error %.3f m, max %.3f m (clean %.3f m)\n", run.final_error_m,
+              run.max_error_m, cleanRun().final_error_m);
+  // Measured 0.24 m final, 1.0 m max.
+  EXPECT_LT(run.final_error_m, 1.0);
+  EXPECT_LT(run.max_error_m, 1.5);
+}
+
+TEST(odometry_pipeline, EmptySweepContinuesOnTheMotionModel) {
+  constexpr std::size_t kEmpty = 70;
+  const OdometryRun run = runOdometry([](std::size_t i, io::LidarCloud& cloud) {
+    if (i == kEmpty) cloud.clear();
+  });
+  const ShortPass& pass = ShortPass::get();
+  const FrameEstimate& gap = run.frames[kEmpty];
+  EXPECT_FALSE(gap.matched);
+  EXPECT_EQ(gap.preprocess.input, 0u);
+  EXPECT_TRUE(gap.T_map_lidar.isApprox(gap.initial_guess, 1e-12));
+  // The guess is the constant-velocity extrapolation of the two estimates before it.
+  const Eigen::Isometry3d& a = run.frames[kEmpty - 2].T_map_lidar;
+  const Eigen::Isometry3d& b = run.frames[kEmpty - 1].T_map_lidar;
+  const Eigen::Vector3d expected = b.translation() + (b.translation() - a.translation()) *
+                                                         ((gap.stamp_s - run.frames[kEmpty - 1].stamp_s) /
+                                                          (run.frames[kEmpty - 1].stamp_s - run.frames[kEmpty - 2].stamp_s));
+  EXPECT_LT((gap.T_map_lidar.translation() - expected).norm(), 0.01);
+  EXPECT_LT(run.horizontal_error_m[kEmpty], run.horizontal_error_m[kEmpty - 1] + 0.05);
+  EXPECT_TRUE(run.frames[kEmpty + 1].matched);
+  EXPECT_EQ(run.frames.size(), pass.truth.size());
+  std::printf("[ pipeline ] empty sweep %zu: error there %.3f m, final %.3f m (clean %.3f m)\n", kEmpty,
+              run.horizontal_error_m[kEmpty], run.final_error_m, cleanRun().final_error_m);
+  EXPECT_LT(run.final_error_m, 0.80);  // measured 0.55 m (clean 0.42 m)
+}
+
+// NaN, infinite and zero-range points are dropped before anything stateful: the trajectory is unchanged.
+TEST(odometry_pipeline, NanPointsAreIgnored) {
+  std::mt19937 rng(32);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const OdometryRun run = runOdometry([&](std::size_t, io::LidarCloud& cloud) {
+    std::uniform_int_distribution<std::size_t> where(0, cloud.size());
+    for (int k = 0; k < 2000; ++k) {
+      io::LidarPoint bad;
+      bad.x = k % 3 == 0 ? nan : 0.0f;
+      bad.y = k % 3 == 1 ? inf : 0.0f;
+      bad.z = k % 5 == 0 ? nan : 0.0f;
+      cloud.insert(cloud.begin() + static_cast<std::ptrdiff_t>(where(rng)), bad);
+    }
+  });
+  const OdometryRun& clean = cleanRun();
+  ASSERT_EQ(run.frames.size(), clean.frames.size());
+  for (std::size_t i = 0; i < run.frames.size(); ++i) {
+    EXPECT_EQ(run.frames[i].preprocess.input, clean.frames[i].preprocess.input + 2000);
+    EXPECT_EQ(run.frames[i].preprocess.valid, clean.frames[i].preprocess.valid);
+    ASSERT_TRUE(run.frames[i].T_map_lidar.matrix().allFinite()) << "frame " << i;
+    EXPECT_TRUE(run.frames[i].T_map_lidar.isApprox(clean.frames[i].T_map_lidar, 1e-9)) << "frame " << i;
+  }
+  EXPECT_NEAR(run.final_error_m, clean.final_error_m, 1e-6);
+}
+
+}  // namespace
+}  // namespace rivermap::odometry

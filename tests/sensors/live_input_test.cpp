@@ -133,9 +133,10 @@ TEST_F(sensors_NmeaDevice, PtySerialLineReadsAsTheLogReaderAndSurvivesAHangUp) {
 
   ::close(master);  // the receiver goes away
   EXPECT_NO_THROW(reader.poll(0.5, fixes));
-  EXPECT_FALSE(reader.connected());
-  EXPECT_EQ(reader.link().losses, 1u);
-  EXPECT_GE(reader.link().failed_attempts, 1u);  // the pty is gone: reopening fails, with backoff
+  // The reader then tries to reopen the path with backoff. Another test's pty (gpsfake's) may get the same
+  // /dev/pts number meanwhile, so whether a reopen succeeds is not this test's to say.
+  EXPECT_GE(reader.link().losses, 1u);
+  EXPECT_GE(reader.link().failed_attempts + reader.link().connects, 2u);
   bool reported = false;
   for (const auto& event : events) reported |= event.find("lost") != std::string::npos;
   EXPECT_TRUE(reported);

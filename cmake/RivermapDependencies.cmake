@@ -13,7 +13,7 @@ pkg_check_modules(GPS REQUIRED IMPORTED_TARGET libgps)    # live GNSS through gp
 find_package(yaml-cpp 0.7 REQUIRED)                       # Velodyne calibrations in the ROS velodyne_pointcloud YAML
 
 # PCL: only the components we use. Its config is slow and drags VTK flags; keep it to these.
-find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io registration search kdtree)  # registration: baselines in benchmarks
 
 # Debian ships only FindGeographicLib.cmake (no config package): make the imported target once.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)

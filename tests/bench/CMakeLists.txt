@@ -11,13 +11,8 @@ add_test(NAME sensors_bench_velodyne_smoke COMMAND bench_velodyne --packets 2000
 
 # Odometry: rivermap's LidarOdometry against PCL's IterativeClosestPoint on the same preloaded sweeps, e.g.
 #   build/bin/bench_odometry --pass out/demo/survey --frames 600
-# rivermap::pcl carries PCL's common and io only; ICP needs registration, search and kdtree (same install).
-find_library(RIVERMAP_PCL_REGISTRATION pcl_registration REQUIRED)
-find_library(RIVERMAP_PCL_SEARCH pcl_search REQUIRED)
-find_library(RIVERMAP_PCL_KDTREE pcl_kdtree REQUIRED)
 rivermap_program(bench_odometry SOURCES bench_odometry.cpp
-  DEPS rivermap::odometry rivermap::dataset rivermap::pcl CLI11::CLI11
-       ${RIVERMAP_PCL_REGISTRATION} ${RIVERMAP_PCL_SEARCH} ${RIVERMAP_PCL_KDTREE})
+  DEPS rivermap::odometry rivermap::dataset rivermap::pcl CLI11::CLI11)
 # Smoke run on 5 s of the tiny survey it generates itself (~1 s), so the benchmark keeps building and working.
 add_test(NAME odometry_bench_tiny_data
   COMMAND rivermap-sim --scenario tiny --pass survey --duration 5 -o "${CMAKE_CURRENT_BINARY_DIR}/bench_tiny")

@@ -23,16 +23,24 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
   result.gnss = positioning::toObservations(nmea::readNmeaLog(pass.resolve(manifest.gnss.log)),
                                             geo::MapProjection(manifest.projection));
 
+  // Start: the first FIX baseline (both modes: conventional SLAM needs a start pose in the map too).
+  double start_stamp = 0.0;
+  std::optional<Eigen::Isometry3d> start = positioning::startPoseFromFix(result.gnss, result.extrinsics, &start_stamp);
+  if (!start && config.mode == Mode::kGnssSlam)
+    throw InputError(pass.folder().string() + ": no RTK FIX baseline to start from in the GNSS log (GNSS/SLAM needs one; "
+                     "--mode conventional runs without GNSS in a local frame)");
+  if (!start) {  // conventional SLAM without GNSS: the first sweep defines the (local) map frame
+    start = Eigen::Isometry3d::Identity();
+    start_stamp = frames.empty() ? 0.0 : frames.front().stamp_s;
+    result.local_frame = true;
+  }
   odometry::OdometryConfig odometry_config = config.odometry;
   odometry_config.sweep_duration_s = 1.0 / lidar.rate_hz;
-  odometry_config.icp.level_prior = config.level_prior;
+  // The level prior needs the map's water height; a local frame from the first sweep has none.
+  odometry_config.icp.level_prior = config.level_prior && !result.local_frame;
   odometry_config.icp.level_height_m = manifest.water_level_m + lidar.T_body_sensor.translation().z();
   odometry::LidarOdometry odometry(odometry_config);
 
-  // Start: the first FIX baseline (both modes: conventional SLAM needs a start pose in the map too).
-  double start_stamp = 0.0;
-  const auto start = positioning::startPoseFromFix(result.gnss, result.extrinsics, &start_stamp);
-  if (!start) throw InputError(pass.folder().string() + ": no RTK FIX baseline to start from in the GNSS log");
   std::size_t first = config.first_frame;
   while (first < frames.size() && frames[first].stamp_s < start_stamp) ++first;
   // The motion over one sweep from the GNSS speed, so the motion model starts moving.

@@ -41,6 +41,7 @@ struct PassOdometryResult {
   std::vector<positioning::GnssObservation> gnss;
   positioning::Extrinsics extrinsics;
   double total_ms = 0.0;                     ///< preprocessing + matching + map, summed over sweeps
+  bool local_frame = false;                  ///< no GNSS start: poses are relative to the first sweep
 };
 
 /// Throws InputError when the pass has no usable start (no FIX baseline) or unreadable frames.

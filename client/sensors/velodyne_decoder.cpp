@@ -51,10 +51,17 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
   for (const auto& laser : calibration_.lasers)
     trig_.push_back({std::cos(laser.vert_correction_rad), std::sin(laser.vert_correction_rad), laser.rot_correction_rad});
   const int sequences = sequencesPerBlock(model_);
+  // kPclCompatible: 0, its sequence azimuths are cut to whole 0.01 deg per firing (decodeFiring).
   for (int c = 0; c < kChannelsPerBlock; ++c) {
-    channel_fraction_[c] = settings_.azimuth == AzimuthModel::kPerLaserTiming
-                               ? (firingOffset_s(model_, false, 0, c) - firingOffset_s(model_, false, 0, 0)) / blockDuration_s(model_)
-                               : static_cast<double>(c / (kChannelsPerBlock / sequences)) / sequences;
+    switch (settings_.azimuth) {
+      case AzimuthModel::kPerLaserTiming:
+        channel_fraction_[c] = (firingOffset_s(model_, false, 0, c) - firingOffset_s(model_, false, 0, 0)) / blockDuration_s(model_);
+        break;
+      case AzimuthModel::kPerFiringSequence:
+        channel_fraction_[c] = static_cast<double>(c / (kChannelsPerBlock / sequences)) / sequences;
+        break;
+      case AzimuthModel::kPclCompatible: channel_fraction_[c] = 0.0; break;
+    }
   }
 }
 
@@ -83,7 +90,10 @@ PacketStatus VelodyneDecoder::addPacket(const std::uint8_t* data, std::size_t si
 
   const bool dual = *mode == ReturnMode::kDual;
   const int step = dual ? 2 : 1;
-  const double step_units = meanBlockStep_units(*packet, step);
+  // PCL's grabbers take the packet's first block step as it is (jitter, corrupt azimuths and all).
+  const double step_units = settings_.azimuth == AzimuthModel::kPclCompatible
+                                ? azimuthStep_units(packet->blocks[0].azimuth, packet->blocks[step].azimuth)
+                                : meanBlockStep_units(*packet, step);
   // Each channel's azimuth past its block's, less its rot_correction, is the same in every block of a packet:
   // its sine and cosine once per packet, and per return only the angle sum with the block's azimuth.
   for (int c = 0; c < kChannelsPerBlock; ++c) {
@@ -102,12 +112,18 @@ void VelodyneDecoder::decodeFiring(const DataPacket& packet, const Firing& firin
   const int lasers = laserCount(model_);
   const RawBlock& first = packet.blocks[firing.block];
   const RawBlock* second = firing.dual ? &packet.blocks[firing.block + 1] : nullptr;
+  const bool pcl = settings_.azimuth == AzimuthModel::kPclCompatible;
   const double block_rad = first.azimuth * kUnitsToRad;
-  const double sin_block = std::sin(block_rad), cos_block = std::cos(block_rad);
+  double sin_sequence = std::sin(block_rad), cos_sequence = std::cos(block_rad);  // kPclCompatible: per sequence
   const double cut_units = settings_.cut_azimuth_deg * 100.0;
 
   for (int seq = 0; seq < sequences; ++seq) {
-    const double sequence_units = first.azimuth + firing.step_units * seq / sequences;
+    double sequence_units = first.azimuth + firing.step_units * seq / sequences;
+    if (pcl && seq > 0) {  // PCL passes it as its uint16 lookup index: cut (not rounded) to whole 0.01 deg
+      sequence_units = std::floor(sequence_units);
+      sin_sequence = std::sin(sequence_units * kUnitsToRad);
+      cos_sequence = std::cos(sequence_units * kUnitsToRad);
+    }
     const double relative = positiveModulo(sequence_units - cut_units, kAzimuthUnits);
     const double sequence_offset_s = firingOffset_s(model_, firing.dual, firing.block, seq * per_sequence);
     const bool wrap = in_sweep_ && last_relative_azimuth_ - relative > kAzimuthUnits / 2;  // not encoder jitter
@@ -127,8 +143,8 @@ void VelodyneDecoder::decodeFiring(const DataPacket& packet, const Firing& firin
     for (int c = seq * per_sequence; c < (seq + 1) * per_sequence; ++c) {
       const int laser = c % lasers;
       const double offset_s = firingOffset_s(model_, firing.dual, firing.block, c);
-      const Direction azimuth{sin_block * channel_cos_[c] + cos_block * channel_sin_[c],
-                              cos_block * channel_cos_[c] - sin_block * channel_sin_[c]};
+      const Direction azimuth{sin_sequence * channel_cos_[c] + cos_sequence * channel_sin_[c],
+                              cos_sequence * channel_cos_[c] - sin_sequence * channel_sin_[c]};
       const auto t_s = static_cast<float>(packet_to_sweep_s + (offset_s - sweep_first_offset_s_));
       const auto& calibration = calibration_.lasers[static_cast<size_t>(laser)];
       const auto& trig = trig_[static_cast<size_t>(laser)];

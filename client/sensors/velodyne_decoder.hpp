@@ -11,7 +11,8 @@
 //   x  = xy cos(a) + horiz_offset sin(a),  y = -(xy sin(a) - horiz_offset cos(a)),  z = d sin(vert) + vert_offset cos(vert)
 // with the two-point distance correction (dist_correction_x/_y) when the calibration says it is available.
 // The firing azimuth of each return is interpolated between its block's azimuth and the next block's by the
-// return's firing time (AzimuthModel::kPerLaserTiming), or, as PCL's grabbers do, taken per firing sequence.
+// return's firing time (AzimuthModel::kPerLaserTiming), or, as PCL's grabbers do, taken per firing sequence
+// (kPerFiringSequence; kPclCompatible also cuts it to whole 0.01 deg from the packet's first block step, as they do).
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -27,6 +28,8 @@ namespace rivermap::sensors {
 enum class AzimuthModel {
   kPerLaserTiming,     ///< each return at its own firing time's azimuth (the manuals' and ROS's model)
   kPerFiringSequence,  ///< one azimuth per firing sequence: block azimuth, + half a block step for the VLP-16's second
+  kPclCompatible,      ///< one azimuth per firing sequence, quantised exactly as PCL's VLPGrabber/HDLGrabber do, for
+                       ///< comparisons: block azimuth + half the packet's first block step, cut to whole 0.01 deg
 };
 
 enum class DualReturns {

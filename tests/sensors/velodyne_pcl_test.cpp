@@ -83,6 +83,15 @@ Deviation compare(const io::LidarCloud& ours, const pcl::PointCloud<pcl::PointXY
   return d;
 }
 
+const char* azimuthName(AzimuthModel azimuth) {
+  switch (azimuth) {
+    case AzimuthModel::kPerLaserTiming: return "per-laser";
+    case AzimuthModel::kPerFiringSequence: return "per-sequence";
+    case AzimuthModel::kPclCompatible: return "pcl";
+  }
+  return "?";
+}
+
 struct Case {
   std::string capture;
   AzimuthModel azimuth;
@@ -96,7 +105,8 @@ class sensors_VelodynePcl : public ::testing::TestWithParam<Case> {};
 // The horizontal direction differs by the azimuth models only. With one azimuth per firing sequence, as
 // VLPGrabber: its second-sequence azimuth cuts to 0.01 deg and uses the packet's first block step (which
 // jitters by a few 0.01 deg) where we use the packet's mean step: bound 0.011 deg (measured: 0.0100). With per-laser timing, the
-// last laser of a sequence fires 34.56 us after the first, 0.125 deg later at 10 Hz: bound 0.16 deg.
+// last laser of a sequence fires 34.56 us after the first, 0.125 deg later at 10 Hz: bound 0.16 deg. With
+// kPclCompatible (its first block step, cut to whole 0.01 deg, as VLPGrabber) every point within 1 mm in xyz.
 TEST_P(sensors_VelodynePcl, SameSweepsAndPointsAsVlpGrabber) {
   const Case c = GetParam();
   const std::string capture = kVelodyneDir + c.capture;
@@ -113,13 +123,16 @@ TEST_P(sensors_VelodynePcl, SameSweepsAndPointsAsVlpGrabber) {
     const Deviation d = compare(ours[s].cloud, theirs[s]);
     std::printf("[ %s %s sweep %zu ] %zu points; deviation from VLPGrabber: range %.1e m, z %.1e m, azimuth "
                 "%.4f deg, xyz %.1e m (%.1f %% within 1 mm)\n",
-                c.capture.c_str(), c.azimuth == AzimuthModel::kPerFiringSequence ? "per-sequence" : "per-laser", s,
+                c.capture.c_str(), azimuthName(c.azimuth), s,
                 d.compared, d.max_range_m, d.max_z_m, d.max_azimuth_deg, d.max_xyz_m,
                 100.0 * static_cast<double>(d.within_1mm) / static_cast<double>(d.compared));
     EXPECT_EQ(d.intensity_differs, 0u);
     EXPECT_LT(d.max_range_m, 1e-3);
     EXPECT_LT(d.max_z_m, 1e-3);
     EXPECT_LE(d.max_azimuth_deg, c.max_azimuth_deg);
+    if (c.azimuth == AzimuthModel::kPclCompatible) {
+      EXPECT_EQ(d.within_1mm, d.compared) << "xyz " << d.max_xyz_m << " m";
+    }
   }
 }
 
@@ -127,7 +140,9 @@ INSTANTIATE_TEST_SUITE_P(RealCaptures, sensors_VelodynePcl,
                          ::testing::Values(Case{"vlp16_example.pcap", AzimuthModel::kPerFiringSequence, 0.011},
                                            Case{"vlp16_b.pcap", AzimuthModel::kPerFiringSequence, 0.011},
                                            Case{"vlp16_example.pcap", AzimuthModel::kPerLaserTiming, 0.16},
-                                           Case{"vlp16_b.pcap", AzimuthModel::kPerLaserTiming, 0.16}));
+                                           Case{"vlp16_b.pcap", AzimuthModel::kPerLaserTiming, 0.16},
+                                           Case{"vlp16_example.pcap", AzimuthModel::kPclCompatible, 0.001},
+                                           Case{"vlp16_b.pcap", AzimuthModel::kPclCompatible, 0.001}));
 
 }  // namespace
 }  // namespace rivermap::sensors

@@ -143,8 +143,10 @@ int main(int argc, char** argv) {
   app.add_option("--mount", mounts, "NAME=x,y,z[,qx,qy,qz,qw]: T_body_NAME for a LiDAR or 'antenna' [m]; default identity");
   app.add_option("--lidar-clock", clock, "auto | gnss (PPS-synchronised: us past the UTC hour) | host (free-running)")
       ->check(CLI::IsMember({"auto", "gnss", "host"}));
-  app.add_option("--azimuth", azimuth, "per-laser (each return at its firing time) | per-sequence (as PCL's grabbers)")
-      ->check(CLI::IsMember({"per-laser", "per-sequence"}));
+  app.add_option("--azimuth", azimuth,
+                 "per-laser (each return at its firing time) | per-sequence (as PCL's grabbers) | pcl (also cut to "
+                 "0.01 deg as they do, for comparisons)")
+      ->check(CLI::IsMember({"per-laser", "per-sequence", "pcl"}));
   app.add_option("--dual", dual, "dual return mode: both | last | strongest")->check(CLI::IsMember({"both", "last", "strongest"}));
   app.add_option("--min-range", settings.decoder.min_range_m, "drop returns closer than this [m]");
   app.add_option("--max-range", settings.decoder.max_range_m, "drop returns farther than this [m]");
@@ -175,7 +177,9 @@ int main(int argc, char** argv) {
     if (!gnss.empty()) settings.gnss_log = gnss;
     settings.output = out;
     settings.clock = *parseLidarClock(clock);
-    settings.decoder.azimuth = azimuth == "per-laser" ? AzimuthModel::kPerLaserTiming : AzimuthModel::kPerFiringSequence;
+    settings.decoder.azimuth = azimuth == "per-laser"      ? AzimuthModel::kPerLaserTiming
+                               : azimuth == "per-sequence" ? AzimuthModel::kPerFiringSequence
+                                                           : AzimuthModel::kPclCompatible;
     settings.decoder.dual = dual == "both" ? DualReturns::kBoth : dual == "last" ? DualReturns::kLast : DualReturns::kStrongest;
     if (projection != "local_enu") {
       const auto colon = projection.find(':');

@@ -35,6 +35,21 @@ struct ObservationSettings {
   double min_sigma_m = 0.005;  ///< floor on GST sigmas: a receiver claiming 1 mm would dominate everything
 };
 
+/// Which solution kinds an estimator uses (FIX and FLOAT by default; DGPS also covers PPS).
+struct KindSelection {
+  bool use_fix = true, use_float = true, use_dgps = false, use_single = false;
+  bool accepts(nmea::SolutionKind kind) const {
+    switch (kind) {
+      case nmea::SolutionKind::kRtkFixed: return use_fix;
+      case nmea::SolutionKind::kRtkFloat: return use_float;
+      case nmea::SolutionKind::kDgps:
+      case nmea::SolutionKind::kPps: return use_dgps;
+      case nmea::SolutionKind::kSingle: return use_single;
+      default: return false;
+    }
+  }
+};
+
 /// One observation per fix that has a position and a stamp and is a satellite solution (single, DGPS, PPS,
 /// FIX, FLOAT); dead reckoning, manual and simulated fixes are left out. z is the ellipsoidal height
 /// (GGA altitude + geoid separation, or + the projection's N when the fix lacks it) minus the origin's,

@@ -77,16 +77,6 @@ Matrix4d edgeInformation(const OdometryTrajectory& odo, std::size_t fa, std::siz
   return marginal.ldlt().solve(Matrix4d::Identity());
 }
 
-bool used(const GnssObservation& o, const LeastSquaresSettings& s) {
-  switch (o.kind) {
-    case SolutionKind::kRtkFixed: return s.use_fix;
-    case SolutionKind::kRtkFloat: return s.use_float;
-    case SolutionKind::kDgps:
-    case SolutionKind::kPps: return s.use_dgps;
-    case SolutionKind::kSingle: return s.use_single;
-    default: return false;
-  }
-}
 
 std::size_t nearestNode(const OdometryTrajectory& odo, const std::vector<std::size_t>& nodes, double t) {
   const auto it = std::lower_bound(nodes.begin(), nodes.end(), t,
@@ -119,7 +109,7 @@ Problem buildProblem(const OdometryTrajectory& odo, const std::vector<GnssObserv
   const Eigen::Vector3d v = extrinsics.antennaInLidar_m();
   for (std::size_t j = 0; j < obs.size(); ++j) {
     const GnssObservation& o = obs[j];
-    if (!used(o, s) || (s.exclude_rejected_fix && rejected[j])) continue;
+    if (!s.kinds.accepts(o.kind) || (s.exclude_rejected_fix && rejected[j])) continue;
     if (o.stamp_s < odo.front().stamp_s || o.stamp_s > odo.back().stamp_s) continue;
     const std::size_t k = nearestNode(odo, pb.node_frame, o.stamp_s);
     const double scale = o.kind == SolutionKind::kRtkFloat ? s.float_sigma_scale : 1.0;

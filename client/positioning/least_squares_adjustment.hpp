@@ -42,7 +42,7 @@ struct LeastSquaresSettings {
   bool estimate_odometry_bias = true;     ///< two more unknowns: odometry scale error and yaw drift per metre
   double scale_bias_sigma = 0.05;         ///< prior 1-sigma of the scale error [-]
   double yaw_bias_sigma_rad_per_m = 0.005;  ///< prior 1-sigma of the yaw drift [rad/m]
-  bool use_fix = true, use_float = true, use_dgps = false, use_single = false;
+  KindSelection kinds;                    ///< which solution kinds are used
   double float_sigma_scale = 2.0;         ///< FLOAT sigmas multiplied by this (its errors are correlated)
   bool exclude_rejected_fix = true;       ///< leave out the FIX epochs rejectWrongFix flags
   RobustLoss loss = RobustLoss::kCauchy;

@@ -12,16 +12,6 @@ using nmea::SolutionKind;
 
 const Eigen::Matrix3d kS = (Eigen::Matrix3d() << 0, -1, 0, 1, 0, 0, 0, 0, 0).finished();
 
-bool used(const GnssObservation& o, const SeamlessSettings& s) {
-  switch (o.kind) {
-    case SolutionKind::kRtkFixed: return s.use_fix;
-    case SolutionKind::kRtkFloat: return s.use_float;
-    case SolutionKind::kDgps:
-    case SolutionKind::kPps: return s.use_dgps;
-    case SolutionKind::kSingle: return s.use_single;
-    default: return false;
-  }
-}
 
 }  // namespace
 
@@ -115,7 +105,7 @@ void SeamlessEstimator::update(const GnssObservation& o, const Eigen::Isometry3d
 
 void SeamlessEstimator::apply(const GnssObservation& o) {
   if (o.isFix()) last_fix_stamp_s_ = o.stamp_s;
-  if (!used(o, settings_)) return;
+  if (!settings_.kinds.accepts(o.kind)) return;
   const Eigen::Isometry3d T_at = odometryAt(o.stamp_s);
   if (!initialized_) tryInitialize(o, T_at);
   else update(o, T_at);

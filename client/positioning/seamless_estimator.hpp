@@ -24,7 +24,7 @@ struct SeamlessSettings {
   double yaw_sigma_per_m = 0.001;      ///< yaw noise per metre travelled [rad/m]
   double yaw_sigma_per_rad = 0.01;     ///< yaw noise per radian turned [rad/rad]
   double min_sigma_m = 0.001;          ///< per-frame floor of the translation noise [m]
-  bool use_fix = true, use_float = true, use_dgps = false, use_single = false;
+  KindSelection kinds;                    ///< which solution kinds are used
   double float_sigma_scale = 3.0;      ///< FLOAT sigmas multiplied by this (its errors are correlated)
   double reacquire_after_s = 8.0;      ///< a FIX refused this long after the last accepted one is taken (wrong fixes last 2-6 s) [s]
   double gate_chi2 = 16.27;            ///< Mahalanobis gate (3 DoF, 99.9 %)

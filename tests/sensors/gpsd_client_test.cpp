@@ -79,7 +79,7 @@ TEST(sensors_Gpsd, SameFixesAndKindsAsTheNmeaReader) {
   const long long last_ms = from_file.rbegin()->first;
 
   // gpsfake -1 stays up after the log while a client listens: read until gpsd falls silent after the log.
-  Gpsfake gpsfake(port, log, "0.02");
+  Gpsfake gpsfake(port, log, "0.05");
   GpsdSettings settings;
   settings.port = port;
   settings.retry = {0.1, 0.5};
@@ -115,9 +115,10 @@ TEST(sensors_Gpsd, SameFixesAndKindsAsTheNmeaReader) {
   std::printf("[ gpsd ] %zu epochs from gpsd, %zu with a position compared with %zu from the file (%zu RTK fixed); "
               "%zu TPV, %zu GST reports\n", fixes.size(), compared, from_file.size(), rtk_fixed, client.stats().tpv,
               client.stats().gst);
-  // gpsd reports once per receiver cycle it detects, so sentences fed faster than the receiver sent them merge
-  // into fewer reports (and before the first RMC it has no date, so no time): a subset, but every one the same.
-  EXPECT_GE(compared, from_file.size() / 2);
+  // Fed at the receiver's own pace (a GGA + RMC pair per 0.1 s epoch), gpsd reports nearly every epoch; it
+  // still merges a few where its cycle detection straddles two (measured: 112 of 122), and before the first
+  // RMC it has no date, so no time. A subset, then, but every fix in it the same as the file reader's.
+  EXPECT_GE(compared, from_file.size() * 9 / 10);
   EXPECT_GT(rtk_fixed, 0u);
   EXPECT_EQ(client.link().connects, 1u);
 }

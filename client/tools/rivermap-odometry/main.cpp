@@ -3,7 +3,9 @@
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
+#include <map>
 
 #include "client/pipeline/pass_odometry.hpp"
 #include "client/positioning/least_squares_adjustment.hpp"
@@ -11,6 +13,7 @@
 #include "client/positioning/seamless_estimator.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/io/atomic_file.hpp"
+#include "shared/io/section_labels_csv.hpp"
 #include "shared/io/tum_trajectory.hpp"
 
 namespace {
@@ -31,6 +34,31 @@ void writeFrameLog(const std::string& path, const rivermap::pipeline::PassOdomet
     log.stream() << line;
   }
   log.commit();
+}
+
+// The paper's Table 3 in our terms: mean and median, per section kind, of each sweep's ICP inlier residual
+// RMS (the metric in use) against the local map.
+void printResidualTable(const rivermap::dataset::PassDataset& pass, const rivermap::pipeline::PassOdometryResult& result) {
+  if (pass.manifest().labels.empty()) return;
+  const auto labels = pass.labels();
+  if (labels.empty()) return;
+  std::map<std::string, std::vector<double>> by_section;
+  for (const auto& f : result.frames) {
+    if (!f.estimate.matched) continue;
+    const auto& label = rivermap::io::labelAt(labels, f.stamp_s);
+    by_section[std::string(rivermap::toString(label.cover))].push_back(f.estimate.icp.rmse_m);
+    if (label.monotonous_wall) by_section["monotonous_wall"].push_back(f.estimate.icp.rmse_m);
+    by_section["all"].push_back(f.estimate.icp.rmse_m);
+  }
+  std::printf("%-16s %8s %10s %10s   (ICP inlier residual RMS per sweep [m])\n", "section", "sweeps", "mean", "median");
+  for (const char* name : {"all", "open_sky", "short_cover", "long_cover", "monotonous_wall"}) {
+    auto& values = by_section[name];
+    if (values.empty()) continue;
+    double sum = 0.0;
+    for (double v : values) sum += v;
+    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+    std::printf("%-16s %8zu %10.4f %10.4f\n", name, values.size(), sum / static_cast<double>(values.size()), values[values.size() / 2]);
+  }
 }
 
 }  // namespace
@@ -81,6 +109,7 @@ int main(int argc, char** argv) {
     const std::size_t n = result.frames.size();
     std::fprintf(stderr, "\n  %zu frames, %.2f ms per frame (%.0f frames/s)\n", n, result.total_ms / static_cast<double>(std::max<std::size_t>(1, n)),
                  1e3 * static_cast<double>(n) / std::max(1e-9, result.total_ms));
+    printResidualTable(pass, result);
     rivermap::io::writeTum(out, result.trajectory);
     writeFrameLog(log_path.empty() ? out + ".csv" : log_path, result);
     const auto odometry = rivermap::pipeline::asOdometry(result.trajectory);

@@ -24,3 +24,33 @@ set_tests_properties(odometry_cli_gnss_slam_needs_fix PROPERTIES FIXTURES_REQUIR
   PASS_REGULAR_EXPRESSION "no RTK FIX baseline.*--mode conventional")
 add_test(NAME odometry_cli_help COMMAND $<TARGET_FILE:rivermap-odometry> --help)
 set_tests_properties(odometry_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "gnss-slam.*conventional.*--paper.*--adjusted")
+
+# Regression gates on the tiny survey: the whole GNSS/SLAM chain (simulator -> odometry -> least squares and
+# the paper's offline method -> evaluation). The bounds are today's figures plus a margin, not the issue's
+# targets (docs/odometry.md has both); tighten them as the odometry improves.
+set(_tiny "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny")
+add_test(NAME odometry_regression_tiny_data
+  COMMAND rivermap-sim --scenario tiny --pass survey -o "${_tiny}")
+set_tests_properties(odometry_regression_tiny_data PROPERTIES FIXTURES_SETUP odometry_regression)
+add_test(NAME odometry_regression_tiny_run
+  COMMAND rivermap-odometry "${_tiny}/survey" -o "${_tiny}/gnss_slam.tum" --paper "${_tiny}/paper.tum"
+          --adjusted "${_tiny}/adjusted.tum")
+set_tests_properties(odometry_regression_tiny_run PROPERTIES FIXTURES_SETUP odometry_regression_run
+  FIXTURES_REQUIRED odometry_regression)
+foreach(trajectory adjusted paper)
+  add_test(NAME odometry_regression_tiny_eval_${trajectory}
+    COMMAND rivermap-eval --gt "${_tiny}/survey/ground_truth/T_map_vlp32c.tum" --est "${_tiny}/${trajectory}.tum"
+            --labels "${_tiny}/survey/labels.csv" --json "${_tiny}/${trajectory}.json")
+  set_tests_properties(odometry_regression_tiny_eval_${trajectory} PROPERTIES
+    FIXTURES_REQUIRED odometry_regression_run FIXTURES_SETUP odometry_regression_${trajectory})
+endforeach()
+add_test(NAME odometry_regression_tiny_adjusted
+  COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/adjusted.json
+          "-DCHECKS=all:horizontal:0.30;short_cover:horizontal:0.08;long_cover:horizontal:0.26;all:vertical:0.08"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
+set_tests_properties(odometry_regression_tiny_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_adjusted)
+add_test(NAME odometry_regression_tiny_paper
+  COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/paper.json
+          "-DCHECKS=all:horizontal:0.35;short_cover:horizontal:0.12;long_cover:horizontal:0.40;all:vertical:0.10"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
+set_tests_properties(odometry_regression_tiny_paper PROPERTIES FIXTURES_REQUIRED odometry_regression_paper)

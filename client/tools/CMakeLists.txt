@@ -1,3 +1,4 @@
 # Client programs: one folder each, a thin main.cpp over the client libraries.
 add_subdirectory(rivermap-odometry)
 add_subdirectory(rivermap-import)
+add_subdirectory(rivermap-register)

@@ -54,3 +54,15 @@ add_test(NAME odometry_regression_tiny_paper
           "-DCHECKS=all:horizontal:0.35;short_cover:horizontal:0.12;long_cover:horizontal:0.40;all:vertical:0.10"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_tiny_paper PROPERTIES FIXTURES_REQUIRED odometry_regression_paper)
+
+# rivermap-register on sweeps of the regression pass: a sweep against itself from a 0.3 m, 2 deg guess comes
+# back to identity; a missing file is named in the error.
+add_test(NAME odometry_register_cli_self
+  COMMAND rivermap-register "${_tiny}/survey/lidar/vlp32c/001300.pcd" "${_tiny}/survey/lidar/vlp32c/001300.pcd"
+          --guess 0.3 -0.2 0.05 0 0 2)
+set_tests_properties(odometry_register_cli_self PROPERTIES FIXTURES_REQUIRED odometry_regression
+  PASS_REGULAR_EXPRESSION "xyz_m -?0\\.00[0-9]+ -?0\\.00[0-9]+ -?0\\.00[0-9]+  rpy_deg -?0\\.0[0-9]+ -?0\\.0[0-9]+ -?0\\.0[0-9]+")
+add_test(NAME odometry_register_cli_missing
+  COMMAND rivermap-register "${_tiny}/nope.pcd" "${_tiny}/survey/lidar/vlp32c/001300.pcd")
+set_tests_properties(odometry_register_cli_missing PROPERTIES FIXTURES_REQUIRED odometry_regression
+  PASS_REGULAR_EXPRESSION "nope.pcd")

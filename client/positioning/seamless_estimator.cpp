@@ -29,7 +29,16 @@ Eigen::Isometry3d SeamlessEstimator::odometryAt(double stamp_s) const {
 void SeamlessEstimator::predict(const OdometryFrame& frame) {
   if (!initialized_ || !previous_) return;
   const Eigen::Isometry3d& a = previous_->T_odom_lidar;
-  const Eigen::Vector3d step = frame.T_odom_lidar.translation() - a.translation();
+  Eigen::Vector3d step = frame.T_odom_lidar.translation() - a.translation();
+  // A step that breaks the odometry's velocity by more than max_odometry_jump_m is a jump, not motion (a
+  // GNSS-seeded odometry such as the pipeline's snaps back by metres when FIX returns, a correction this
+  // filter has or will have from the same FIX): the previous velocity's step is applied instead and the jump
+  // added as noise, so the next FIX is taken instead of being gated for reacquire_after_s.
+  const double dt = frame.stamp_s - previous_->stamp_s;
+  const double jump = previous_velocity_ ? (step - *previous_velocity_ * dt).norm() : 0.0;
+  const bool jumped = jump > settings_.max_odometry_jump_m;
+  if (jumped) step = *previous_velocity_ * dt;
+  else previous_velocity_ = step / dt;
   const double dist = step.norm();
   const double turn = std::abs(wrapAngle(yawOf(frame.T_odom_lidar.linear()) - yawOf(a.linear())));
   const Eigen::Matrix3d Rz = rotZ(x_(3));
@@ -46,7 +55,7 @@ void SeamlessEstimator::predict(const OdometryFrame& frame) {
   const double var_r = settings_.yaw_sigma_per_m * settings_.yaw_sigma_per_m * grow + turn_sigma * turn_sigma;
   distance_since_update_m_ += dist;
   Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();
-  Q.topLeftCorner<3, 3>() = var_t * Eigen::Matrix3d::Identity();
+  Q.topLeftCorner<3, 3>() = (var_t + (jumped ? jump * jump : 0.0)) * Eigen::Matrix3d::Identity();
   Q(3, 3) = var_r;
   P_ = F * P_ * F.transpose() + Q;
 }
@@ -80,7 +89,7 @@ void SeamlessEstimator::update(const GnssObservation& o, const Eigen::Isometry3d
   H.col(3) = kS * Rz * w;
   const double scale = o.kind == SolutionKind::kRtkFloat ? settings_.float_sigma_scale : 1.0;
   const Eigen::Vector3d sigma = scale * Eigen::Vector3d(o.sigma_horizontal_m, o.sigma_horizontal_m, o.sigma_vertical_m);
-  const Eigen::Matrix3d S = H * P_ * H.transpose() + Eigen::Matrix3d(sigma.cwiseProduct(sigma).asDiagonal());
+  Eigen::Matrix3d S = H * P_ * H.transpose() + Eigen::Matrix3d(sigma.cwiseProduct(sigma).asDiagonal());
   const double d2 = y.dot(S.ldlt().solve(y));
   log_.innovation_m = y.norm();
   log_.mahalanobis2 = d2;
@@ -90,7 +99,12 @@ void SeamlessEstimator::update(const GnssObservation& o, const Eigen::Isometry3d
     ++log_.gnss_rejected;
     return;
   }
-  if (d2 > settings_.gate_chi2) P_.topLeftCorner<3, 3>() += Eigen::Matrix3d(y.cwiseProduct(y).asDiagonal());
+  if (d2 > settings_.gate_chi2) {
+    P_.topLeftCorner<3, 3>() += Eigen::Matrix3d(y.cwiseProduct(y).asDiagonal());
+    // The gain must use the inflated P's innovation covariance: with the stale S, K = P_inflated H' S^-1
+    // reached ~100 (a 2 m innovation moved the estimate 200 m, and P went wrong with it).
+    S = H * P_ * H.transpose() + Eigen::Matrix3d(sigma.cwiseProduct(sigma).asDiagonal());
+  }
   const Eigen::Matrix<double, 4, 3> K = P_ * H.transpose() * S.inverse();
   x_ += K * y;
   const Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity() - K * H;
@@ -106,6 +120,11 @@ void SeamlessEstimator::update(const GnssObservation& o, const Eigen::Isometry3d
 void SeamlessEstimator::apply(const GnssObservation& o) {
   if (o.isFix()) last_fix_stamp_s_ = o.stamp_s;
   if (!settings_.kinds.accepts(o.kind)) return;
+  // An epoch older than the odometry's span (before the first frame, e.g. the pipeline's odometry starts at
+  // the first FIX baseline, after the GNSS log) has no odometry pose: odometryAt would clamp it to a frame's,
+  // so every such epoch got the same odometry position, a zero odometry baseline of direction atan2(0, 0) = 0,
+  // and the initial odom-to-map yaw became the GNSS course (-98 deg on the tiny survey: divergence to 1e5 m).
+  if (o.stamp_s < (previous_ ? previous_->stamp_s : current_->stamp_s)) return;
   const Eigen::Isometry3d T_at = odometryAt(o.stamp_s);
   if (!initialized_) tryInitialize(o, T_at);
   else update(o, T_at);

@@ -24,6 +24,7 @@ struct SeamlessSettings {
   double yaw_sigma_per_m = 0.001;      ///< yaw noise per metre travelled [rad/m]
   double yaw_sigma_per_rad = 0.01;     ///< yaw noise per radian turned [rad/rad]
   double min_sigma_m = 0.001;          ///< per-frame floor of the translation noise [m]
+  double max_odometry_jump_m = 1.5;    ///< a step deviating more from the odometry's velocity is a jump, not applied [m]
   KindSelection kinds;                    ///< which solution kinds are used
   double float_sigma_scale = 3.0;      ///< FLOAT sigmas multiplied by this (its errors are correlated)
   double reacquire_after_s = 8.0;      ///< a FIX refused this long after the last accepted one is taken (wrong fixes last 2-6 s) [s]
@@ -73,6 +74,7 @@ class SeamlessEstimator {
   std::vector<GnssObservation> queue_;
   std::vector<BaselinePoint> history_;  ///< FIX points before initialisation
   double last_fix_stamp_s_ = -1e300;
+  std::optional<Eigen::Vector3d> previous_velocity_;  ///< odometry velocity of the last step that was not a jump [m/s]
   double distance_since_update_m_ = 0.0;  ///< odometry travel since the last accepted FIX
   double last_accepted_fix_s_ = -1e300;
   SeamlessFrameLog log_;

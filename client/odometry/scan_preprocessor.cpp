@@ -25,7 +25,8 @@ std::uint64_t mix(std::uint64_t x) {
 
 }  // namespace
 
-ScanPreprocessor::ScanPreprocessor(const PreprocessConfig& config) : config_(config) {}
+ScanPreprocessor::ScanPreprocessor(const PreprocessConfig& config)
+    : config_(config), sample_state_(config.sampling_seed ? config.sampling_seed : 1) {}
 
 PreprocessStats ScanPreprocessor::process(const io::LidarCloud& cloud, const Eigen::Isometry3d& motion_over_sweep,
                                           double sweep_duration_s, std::vector<Eigen::Vector3d>& deskewed,

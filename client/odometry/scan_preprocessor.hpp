@@ -21,6 +21,7 @@ struct PreprocessConfig {
   int max_sampled_points = 1500; ///< after uniform sampling
   double map_voxel_size_m = 0.25; ///< the denser sample that goes into the local map (same k)
   bool deskew = true;
+  std::uint64_t sampling_seed = 0x9E3779B97F4A7C15ull;  ///< of the uniform sampling (runs are repeatable)
 };
 
 /// Counts of what each stage kept, for the per-frame log.
@@ -56,7 +57,7 @@ class ScanPreprocessor {
   std::vector<Eigen::Vector3d> representatives_, map_points_;
   std::vector<std::uint32_t> order_;
   std::vector<Eigen::Vector3d> in_band_;
-  std::uint64_t sample_state_ = 0x9E3779B97F4A7C15ull;
+  std::uint64_t sample_state_;
 };
 
 }  // namespace rivermap::odometry

@@ -25,17 +25,8 @@ struct GgaData {
   double dgps_age_s = GnssFix::kNaN;
 };
 
-struct GnsData {
-  double time_of_day_s = GnssFix::kNaN;
-  double latitude_deg = GnssFix::kNaN;
-  double longitude_deg = GnssFix::kNaN;
-  SolutionKind kind = SolutionKind::kNone;
-  int satellites_used = -1;
-  double hdop = GnssFix::kNaN;
-  double altitude_msl_m = GnssFix::kNaN;
-  double geoid_separation_m = GnssFix::kNaN;
-  double dgps_age_s = GnssFix::kNaN;
-};
+/// GNS carries the same solution fields as GGA (its mode letters map onto the same kinds).
+using GnsData = GgaData;
 
 struct RmcData {
   double time_of_day_s = GnssFix::kNaN;

@@ -1,7 +1,7 @@
-# Onboard client: sensor inputs (Velodyne, GNSS), odometry and GNSS/SLAM positioning, tools over them.
-# The DDS link to the shore comes with the service issue.
-foreach(part sensors odometry positioning pipeline tools)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
-    add_subdirectory(${part})
-  endif()
-endforeach()
+# Onboard client: sensor inputs (Velodyne, GNSS), odometry, GNSS/SLAM positioning, the pipeline that runs a
+# pass through them, and the programs over them. The DDS link to the shore comes with the service issue.
+add_subdirectory(sensors)
+add_subdirectory(odometry)
+add_subdirectory(positioning)
+add_subdirectory(pipeline)
+add_subdirectory(tools)

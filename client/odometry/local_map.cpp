@@ -23,8 +23,17 @@ void LocalMap::insert(const std::vector<Eigen::Vector3d>& points) {
       voxel.points[voxel.oldest] = p;
       voxel.oldest = (voxel.oldest + 1) % voxel.points.size();
     }
-    if (voxel.points.size() >= 5) refreshNormal(voxel);
+    if (!voxel.dirty) {
+      voxel.dirty = true;
+      touched_.push_back(&voxel);  // element pointers of an unordered_map survive rehashing
+    }
   }
+  // One plane fit per changed voxel and sweep, not one per inserted point.
+  for (Voxel* voxel : touched_) {
+    if (voxel->points.size() >= 5) refreshNormal(*voxel);
+    voxel->dirty = false;
+  }
+  touched_.clear();
 }
 
 // Plane normal from the voxel's points: smallest eigenvector of their covariance, if clearly planar.

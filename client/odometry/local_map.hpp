@@ -41,6 +41,7 @@ class LocalMap {
   struct Voxel {
     std::vector<Eigen::Vector3d> points;
     std::size_t oldest = 0;  ///< where the next point goes once the voxel is full
+    bool dirty = false;      ///< changed by the insert in progress
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   };
   static void refreshNormal(Voxel& voxel);
@@ -48,6 +49,7 @@ class LocalMap {
   LocalMapConfig config_;
   double inverse_size_;
   std::unordered_map<VoxelKey, Voxel, VoxelKeyHash> voxels_;
+  std::vector<Voxel*> touched_;  ///< reused across inserts
 };
 
 }  // namespace rivermap::odometry

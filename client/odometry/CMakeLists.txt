@@ -1,4 +1,5 @@
-# Scan-matching odometry: the paper's sampling, a voxel local map, LMedS ICP with degeneracy handling.
+# Scan-matching odometry: the paper's sampling and deskew, then LMedS ICP against a local voxel map
+# (shared/registration) with the motion model, degeneracy handling and the water-level prior.
 rivermap_library(odometry
-  SOURCES scan_preprocessor.cpp local_map.cpp degeneracy.cpp lmeds_icp.cpp lidar_odometry.cpp
-  PUBLIC_DEPS rivermap::io Eigen3::Eigen)
+  SOURCES scan_preprocessor.cpp lidar_odometry.cpp
+  PUBLIC_DEPS rivermap::io rivermap::registration Eigen3::Eigen)

@@ -6,8 +6,8 @@
 #include <optional>
 #include <vector>
 
-#include "client/odometry/lmeds_icp.hpp"
-#include "client/odometry/local_map.hpp"
+#include "shared/registration/lmeds_icp.hpp"
+#include "shared/registration/local_map.hpp"
 #include "client/odometry/scan_preprocessor.hpp"
 #include "shared/io/lidar_pcd.hpp"
 
@@ -15,8 +15,8 @@ namespace rivermap::odometry {
 
 struct OdometryConfig {
   PreprocessConfig preprocess;
-  LocalMapConfig map;
-  IcpConfig icp;
+  registration::LocalMapConfig map;
+  registration::IcpConfig icp;
   double sweep_duration_s = 0.1;  ///< 10 Hz sensors
 };
 
@@ -26,7 +26,7 @@ struct FrameEstimate {
   Eigen::Isometry3d initial_guess = Eigen::Isometry3d::Identity();
   bool seeded_by_prior = false;
   bool matched = false;  ///< false for the first sweep and for sweeps with nothing to match
-  IcpResult icp;
+  registration::IcpResult icp;
   PreprocessStats preprocess;
   double preprocess_ms = 0.0, register_ms = 0.0, map_ms = 0.0;
 };
@@ -46,7 +46,7 @@ class LidarOdometry {
   FrameEstimate match(const io::LidarCloud& cloud, double stamp_s, const std::optional<Eigen::Isometry3d>& prior = std::nullopt);
   void integrate(double stamp_s, const Eigen::Isometry3d& T_map_lidar, FrameEstimate* timing = nullptr);
 
-  const LocalMap& map() const { return map_; }
+  const registration::LocalMap& map() const { return map_; }
   /// The deskewed sweep of the last call, sensor frame at its first firing.
   const std::vector<Eigen::Vector3d>& lastDeskewed() const { return deskewed_; }
 
@@ -55,8 +55,8 @@ class LidarOdometry {
 
   OdometryConfig config_;
   ScanPreprocessor preprocessor_;
-  LmedsIcp icp_;
-  LocalMap map_;
+  registration::LmedsIcp icp_;
+  registration::LocalMap map_;
   std::vector<Eigen::Vector3d> deskewed_, sampled_, to_insert_;
   Eigen::Isometry3d start_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d seed_motion_ = Eigen::Isometry3d::Identity();

@@ -12,7 +12,7 @@
 #include <tuple>
 
 #include "client/odometry/scan_preprocessor.hpp"
-#include "tests/odometry/synthetic_scene.hpp"
+#include "tests/support/synthetic_scene.hpp"
 
 namespace rivermap::odometry {
 namespace {

@@ -98,8 +98,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     config.mode = mode == "conventional" ? rivermap::pipeline::Mode::kConventional : rivermap::pipeline::Mode::kGnssSlam;
-    config.odometry.icp.metric = metric == "point-to-plane" ? rivermap::odometry::IcpMetric::kPointToPlane
-                                                            : rivermap::odometry::IcpMetric::kPointToPoint;
+    config.odometry.icp.metric = metric == "point-to-plane" ? rivermap::registration::IcpMetric::kPointToPlane
+                                                            : rivermap::registration::IcpMetric::kPointToPoint;
     config.odometry.preprocess.use_height_band = band;
     config.odometry.icp.remap_degenerate = !no_remap;
     config.level_prior = level;

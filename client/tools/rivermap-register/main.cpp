@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "client/odometry/lmeds_icp.hpp"
-#include "client/odometry/local_map.hpp"
+#include "shared/registration/lmeds_icp.hpp"
+#include "shared/registration/local_map.hpp"
 #include "client/odometry/scan_preprocessor.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/io/lidar_pcd.hpp"
@@ -48,19 +48,19 @@ int main(int argc, char** argv) {
     rivermap::odometry::ScanPreprocessor preprocessor(preprocess);
     std::vector<Eigen::Vector3d> all, sampled;
     preprocessor.process(target, Eigen::Isometry3d::Identity(), 0.0, all, sampled);
-    rivermap::odometry::LocalMapConfig map_config;
+    rivermap::registration::LocalMapConfig map_config;
     map_config.max_distance_m = 1e6;
-    rivermap::odometry::LocalMap map(map_config);
+    rivermap::registration::LocalMap map(map_config);
     map.insert(preprocessor.mapPoints());
     preprocessor.process(source, Eigen::Isometry3d::Identity(), 0.0, all, sampled);
     if (sampled.empty() || map.empty()) throw rivermap::InputError("no valid points in " + (sampled.empty() ? source_path : target_path));
-    rivermap::odometry::IcpConfig icp_config;
-    icp_config.metric = metric == "point-to-point" ? rivermap::odometry::IcpMetric::kPointToPoint
-                                                   : rivermap::odometry::IcpMetric::kPointToPlane;
+    rivermap::registration::IcpConfig icp_config;
+    icp_config.metric = metric == "point-to-point" ? rivermap::registration::IcpMetric::kPointToPoint
+                                                   : rivermap::registration::IcpMetric::kPointToPlane;
     icp_config.max_iterations = iterations;
     icp_config.prior_information.fill(0.0);  // no motion model here: the data alone decide
     icp_config.remap_degenerate = false;     // report degeneracy, do not hold axes at the guess
-    rivermap::odometry::LmedsIcp icp(icp_config);
+    rivermap::registration::LmedsIcp icp(icp_config);
     const auto result = icp.align(sampled, map, guessFrom(guess));
     const Eigen::Matrix4d T = result.T_map_sensor.matrix();
     const Eigen::Matrix3d R = result.T_map_sensor.rotation();  // z-y-x angles, each near 0 for small turns

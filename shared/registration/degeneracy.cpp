@@ -1,9 +1,9 @@
-#include "client/odometry/degeneracy.hpp"
+#include "shared/registration/degeneracy.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-namespace rivermap::odometry {
+namespace rivermap::registration {
 
 DegeneracyReport analyzeDegeneracy(const Eigen::Matrix<double, 6, 6>& H, std::size_t count, const DegeneracyConfig& config) {
   DegeneracyReport report;
@@ -37,4 +37,4 @@ DegeneracyReport analyzeDegeneracy(const Eigen::Matrix<double, 6, 6>& H, std::si
   return report;
 }
 
-}  // namespace rivermap::odometry
+}  // namespace rivermap::registration

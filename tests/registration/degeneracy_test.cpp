@@ -10,10 +10,10 @@
 #include <random>
 #include <sstream>
 
-#include "client/odometry/degeneracy.hpp"
-#include "tests/odometry/synthetic_scene.hpp"
+#include "shared/registration/degeneracy.hpp"
+#include "tests/support/synthetic_scene.hpp"
 
-namespace rivermap::odometry {
+namespace rivermap::registration {
 namespace {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
@@ -57,7 +57,7 @@ std::string flags(const DegeneracyReport& report) {
   return s + os.str();
 }
 
-TEST(odometry_degeneracy, CorridorWithoutFloorFreesXZAndPitch) {
+TEST(registration_degeneracy, CorridorWithoutFloorFreesXZAndPitch) {
   std::mt19937 rng(11);
   for (const double tilt : {0.0, 1.0 * test::kDeg}) {
     const Equations eq = corridor(false, tilt, rng);
@@ -74,7 +74,7 @@ TEST(odometry_degeneracy, CorridorWithoutFloorFreesXZAndPitch) {
   }
 }
 
-TEST(odometry_degeneracy, CorridorUnderADeckFreesOnlyX) {
+TEST(registration_degeneracy, CorridorUnderADeckFreesOnlyX) {
   std::mt19937 rng(12);
   for (const double tilt : {0.0, 1.0 * test::kDeg}) {
     const Equations eq = corridor(true, tilt, rng);
@@ -85,7 +85,7 @@ TEST(odometry_degeneracy, CorridorUnderADeckFreesOnlyX) {
   }
 }
 
-TEST(odometry_degeneracy, BoxRoomFlagsNothing) {
+TEST(registration_degeneracy, BoxRoomFlagsNothing) {
   std::mt19937 rng(13);
   Equations eq;
   const double tilt = 1.0 * test::kDeg;
@@ -102,7 +102,7 @@ TEST(odometry_degeneracy, BoxRoomFlagsNothing) {
   EXPECT_TRUE(report.projection.isApprox(Matrix6d::Identity(), 1e-9));
 }
 
-TEST(odometry_degeneracy, RemappingZeroesTheCorridorAxisAndKeepsTheOthers) {
+TEST(registration_degeneracy, RemappingZeroesTheCorridorAxisAndKeepsTheOthers) {
   std::mt19937 rng(14);
   const Equations eq = corridor(true, 0.0, rng);
   const DegeneracyReport report = analyzeDegeneracy(eq.H, eq.count, DegeneracyConfig{});
@@ -122,7 +122,7 @@ TEST(odometry_degeneracy, RemappingZeroesTheCorridorAxisAndKeepsTheOthers) {
   EXPECT_NEAR(p2(kY), 0.2, 0.005);
 }
 
-TEST(odometry_degeneracy, NoCorrespondencesMeansEverythingIsDegenerate) {
+TEST(registration_degeneracy, NoCorrespondencesMeansEverythingIsDegenerate) {
   const DegeneracyReport report = analyzeDegeneracy(Matrix6d::Zero(), 0, DegeneracyConfig{});
   EXPECT_EQ(report.degenerate_directions, 6);
   for (const bool d : report.axis_degenerate) EXPECT_TRUE(d);
@@ -130,4 +130,4 @@ TEST(odometry_degeneracy, NoCorrespondencesMeansEverythingIsDegenerate) {
 }
 
 }  // namespace
-}  // namespace rivermap::odometry
+}  // namespace rivermap::registration

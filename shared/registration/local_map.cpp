@@ -1,9 +1,9 @@
-#include "client/odometry/local_map.hpp"
+#include "shared/registration/local_map.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <limits>
 
-namespace rivermap::odometry {
+namespace rivermap::registration {
 
 LocalMap::LocalMap(const LocalMapConfig& config) : config_(config), inverse_size_(1.0 / config.voxel_size_m) {
   voxels_.reserve(1 << 16);
@@ -92,4 +92,4 @@ std::size_t LocalMap::pointCount() const {
   return n;
 }
 
-}  // namespace rivermap::odometry
+}  // namespace rivermap::registration

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace rivermap::odometry {
+namespace rivermap::registration {
 
 struct VoxelKey {
   std::int32_t x = 0, y = 0, z = 0;
@@ -27,4 +27,4 @@ struct VoxelKeyHash {
   }
 };
 
-}  // namespace rivermap::odometry
+}  // namespace rivermap::registration

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 
-namespace rivermap::odometry {
+namespace rivermap::registration {
 
 struct DegeneracyConfig {
   double rotation_scale_m = 10.0;        ///< 1 rad counts as this many metres when comparing axes
@@ -29,4 +29,4 @@ struct DegeneracyReport {
 /// `H` are point-to-plane normal equations in the sensor frame over `count` correspondences.
 DegeneracyReport analyzeDegeneracy(const Eigen::Matrix<double, 6, 6>& H, std::size_t count, const DegeneracyConfig& config);
 
-}  // namespace rivermap::odometry
+}  // namespace rivermap::registration

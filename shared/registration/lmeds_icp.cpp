@@ -1,9 +1,9 @@
-#include "client/odometry/lmeds_icp.hpp"
+#include "shared/registration/lmeds_icp.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace rivermap::odometry {
+namespace rivermap::registration {
 
 namespace {
 
@@ -48,7 +48,7 @@ void LmedsIcp::addLevelPrior(const Eigen::Isometry3d& T, Eigen::Matrix<double, 6
   b += wt * Jt.transpose() * rt;
 }
 
-IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const LocalMap& map, const Eigen::Isometry3d& initial_guess) {
+IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const PointMap& map, const Eigen::Isometry3d& initial_guess) {
   IcpResult result;
   result.T_map_sensor = initial_guess;
   if (source.empty() || map.empty()) return result;
@@ -141,4 +141,4 @@ IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const Loca
   return result;
 }
 
-}  // namespace rivermap::odometry
+}  // namespace rivermap::registration

@@ -6,10 +6,11 @@
 #include <cstdio>
 #include <random>
 
-#include "client/odometry/lmeds_icp.hpp"
-#include "tests/odometry/synthetic_scene.hpp"
+#include "shared/registration/lmeds_icp.hpp"
+#include "shared/registration/local_map.hpp"
+#include "tests/support/synthetic_scene.hpp"
 
-namespace rivermap::odometry {
+namespace rivermap::registration {
 namespace {
 
 using test::kDeg;
@@ -143,12 +144,12 @@ TEST_P(IcpScene, EmptyMapOrSourceReturnsTheGuess) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(odometry_icp, IcpScene, ::testing::Values(IcpMetric::kPointToPoint, IcpMetric::kPointToPlane),
+INSTANTIATE_TEST_SUITE_P(registration_icp, IcpScene, ::testing::Values(IcpMetric::kPointToPoint, IcpMetric::kPointToPlane),
                          [](const auto& param_info) { return param_info.param == IcpMetric::kPointToPoint ? "PointToPoint" : "PointToPlane"; });
 
 // A corridor (walls y = +-6 along x, no floor): x is unobservable. The guess is 0.3 m off along x and 0.2 m
 // along y; with remapping x stays where the guess put it and y is corrected.
-TEST(odometry_icp, CorridorHoldsXAtTheGuessAndCorrectsY) {
+TEST(registration_icp, CorridorHoldsXAtTheGuessAndCorrectsY) {
   std::mt19937 rng(23);
   const LocalMap map = mapOf(test::corridor(100.0, rng));
   const Eigen::Isometry3d truth = test::pose(1.0, 0.3, 0.0, 0, 0, 0);
@@ -175,4 +176,4 @@ TEST(odometry_icp, CorridorHoldsXAtTheGuessAndCorrectsY) {
 }
 
 }  // namespace
-}  // namespace rivermap::odometry
+}  // namespace rivermap::registration

@@ -6,9 +6,10 @@
 #include <unordered_map>
 #include <vector>
 
-#include "client/odometry/voxel_key.hpp"
+#include "shared/registration/point_map.hpp"
+#include "shared/registration/voxel_key.hpp"
 
-namespace rivermap::odometry {
+namespace rivermap::registration {
 
 struct LocalMapConfig {
   double voxel_size_m = 1.0;
@@ -17,22 +18,16 @@ struct LocalMapConfig {
   double max_distance_m = 120.0;     ///< voxels farther from the boat are dropped
 };
 
-struct MapNeighbor {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< zero when the voxel is not planar enough
-  double distance_m = 0.0;
-};
-
-class LocalMap {
+class LocalMap final : public PointMap {
  public:
   explicit LocalMap(const LocalMapConfig& config);
 
   void insert(const std::vector<Eigen::Vector3d>& points_in_map);
   void removeFarFrom(const Eigen::Vector3d& position_m);
   /// Nearest stored point among the 8 voxels around `query` (complete within half a voxel); false when none.
-  bool nearest(const Eigen::Vector3d& query, MapNeighbor& neighbor) const;
+  bool nearest(const Eigen::Vector3d& query, MapNeighbor& neighbor) const override;
 
-  bool empty() const { return voxels_.empty(); }
+  bool empty() const override { return voxels_.empty(); }
   std::size_t pointCount() const;
   std::size_t voxelCount() const { return voxels_.size(); }
   void clear() { voxels_.clear(); }
@@ -52,4 +47,4 @@ class LocalMap {
   std::vector<Voxel*> touched_;  ///< reused across inserts
 };
 
-}  // namespace rivermap::odometry
+}  // namespace rivermap::registration

@@ -8,10 +8,10 @@
 #include <array>
 #include <vector>
 
-#include "client/odometry/degeneracy.hpp"
-#include "client/odometry/local_map.hpp"
+#include "shared/registration/degeneracy.hpp"
+#include "shared/registration/point_map.hpp"
 
-namespace rivermap::odometry {
+namespace rivermap::registration {
 
 enum class IcpMetric { kPointToPoint, kPointToPlane };
 
@@ -53,7 +53,7 @@ struct IcpResult {
 class LmedsIcp {
  public:
   explicit LmedsIcp(const IcpConfig& config) : config_(config) {}
-  IcpResult align(const std::vector<Eigen::Vector3d>& source, const LocalMap& map, const Eigen::Isometry3d& initial_guess);
+  IcpResult align(const std::vector<Eigen::Vector3d>& source, const PointMap& map, const Eigen::Isometry3d& initial_guess);
 
  private:
   void addLevelPrior(const Eigen::Isometry3d& T, Eigen::Matrix<double, 6, 6>& H, Eigen::Matrix<double, 6, 1>& b) const;
@@ -64,4 +64,4 @@ class LmedsIcp {
   std::vector<double> residuals_, squared_;
 };
 
-}  // namespace rivermap::odometry
+}  // namespace rivermap::registration

@@ -8,7 +8,7 @@
 
 #include "shared/io/lidar_pcd.hpp"
 
-namespace rivermap::odometry::test {
+namespace rivermap::test {
 
 constexpr double kDeg = M_PI / 180.0;
 using Points = std::vector<Eigen::Vector3d>;
@@ -80,4 +80,4 @@ inline Eigen::Isometry3d pose(double x, double y, double z, double roll, double 
 /// Rotation angle of T [rad].
 inline double angleOf(const Eigen::Isometry3d& T) { return Eigen::AngleAxisd(T.rotation()).angle(); }
 
-}  // namespace rivermap::odometry::test
+}  // namespace rivermap::test

@@ -1,6 +1,10 @@
-# DDS types: idlc generates C sources once; they are compiled (as C) into one static library.
+# DDS types (docs/dds-topics.md): idlc generates C sources once; they are compiled (as C) into one static library.
 idlc_generate(TARGET rivermap_idl_generated
-  FILES "${CMAKE_CURRENT_SOURCE_DIR}/rivermap/common.idl"
+  FILES
+    "${CMAKE_CURRENT_SOURCE_DIR}/rivermap/common.idl"
+    "${CMAKE_CURRENT_SOURCE_DIR}/rivermap/relocalization.idl"
+    "${CMAKE_CURRENT_SOURCE_DIR}/rivermap/tiles.idl"
+    "${CMAKE_CURRENT_SOURCE_DIR}/rivermap/status.idl"
   BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}"
   INCLUDES "${CMAKE_CURRENT_SOURCE_DIR}"
   WARNINGS no-implicit-extensibility)

@@ -11,6 +11,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)   # PNG plots of the eva
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)  # Velodyne captures (pcap files); before PCL, whose pcap support needs it
 pkg_check_modules(GPS REQUIRED IMPORTED_TARGET libgps)    # live GNSS through gpsd's own client library
 find_package(yaml-cpp 0.7 REQUIRED)                       # Velodyne calibrations in the ROS velodyne_pointcloud YAML
+find_package(OpenSSL 3.0 REQUIRED COMPONENTS Crypto)      # SHA-256 of map tiles (libcrypto only: OpenSSL::Crypto)
 
 # PCL: only the components we use. Its config is slow and drags VTK flags; keep it to these.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io registration search kdtree)  # registration: baselines in benchmarks

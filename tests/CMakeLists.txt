@@ -17,6 +17,7 @@ function(rivermap_gtest name)
 endfunction()
 
 add_subdirectory(idl)
+add_subdirectory(dds)
 add_subdirectory(io)
 add_subdirectory(geo)
 add_subdirectory(nmea)

@@ -1,0 +1,26 @@
+#pragma once
+// Between the IDL's plain C structs and the Eigen types the code works in: stamps, poses, covariances.
+#include <Eigen/Geometry>
+
+#include "rivermap/common.h"
+
+namespace rivermap::dds {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+rivermap_msg_Stamp toStamp(double stamp_s);
+double toSeconds(const rivermap_msg_Stamp& stamp);
+
+void toMessage(const Eigen::Isometry3d& T, const Matrix6d& covariance, rivermap_msg_PoseWithCovariance& out);
+Eigen::Isometry3d toIsometry(const rivermap_msg_Pose& pose);
+Matrix6d toCovariance(const rivermap_msg_PoseWithCovariance& pose);
+
+/// Copies a string into a bounded IDL char array, truncating, always terminated.
+template <std::size_t N>
+void copyBounded(char (&field)[N], const std::string& text) {
+  const std::size_t n = text.size() < N - 1 ? text.size() : N - 1;
+  text.copy(field, n);
+  field[n] = '\0';
+}
+
+}  // namespace rivermap::dds

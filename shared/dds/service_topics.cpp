@@ -1,0 +1,40 @@
+#include "shared/dds/service_topics.hpp"
+
+#include "rivermap/relocalization.h"
+#include "rivermap/status.h"
+#include "rivermap/tiles.h"
+
+namespace rivermap::dds {
+
+const TopicSpec& topicSpec(Topic topic) {
+  static const TopicSpec kSpecs[] = {
+      {"rivermap/scan_upload", &rivermap_msg_ScanUpload_desc, true, false, 1},
+      {"rivermap/correction", &rivermap_msg_Correction_desc, true, false, 4},
+      {"rivermap/tile_catalog", &rivermap_msg_TileCatalog_desc, true, true, 1},
+      {"rivermap/tile_request", &rivermap_msg_TileRequest_desc, true, false, 1},
+      {"rivermap/tile_chunk", &rivermap_msg_TileChunk_desc, true, false, 0},
+      {"rivermap/boat_status", &rivermap_msg_BoatStatus_desc, false, false, 1},
+      {"rivermap/server_status", &rivermap_msg_ServerStatus_desc, true, true, 1},
+  };
+  return kSpecs[static_cast<int>(topic)];
+}
+
+dds_qos_t* createQos(const TopicSpec& spec) {
+  dds_qos_t* qos = dds_create_qos();
+  if (spec.reliable) {
+    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  } else {
+    dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  }
+  dds_qset_durability(qos, spec.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  if (spec.keep_last > 0) {
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, spec.keep_last);
+  } else {
+    dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+    // Keep-all stays bounded: a boat that stops reading cannot make the server's memory grow without end.
+    dds_qset_resource_limits(qos, 256, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
+  return qos;
+}
+
+}  // namespace rivermap::dds

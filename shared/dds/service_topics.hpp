@@ -1,0 +1,25 @@
+#pragma once
+// The service's topics: name, type and QoS in one table (docs/dds-topics.md explains each choice), so that
+// the server, the boats and the console can never disagree on a topic's QoS.
+#include <dds/dds.h>
+
+#include <string>
+
+namespace rivermap::dds {
+
+enum class Topic { kScanUpload, kCorrection, kTileCatalog, kTileRequest, kTileChunk, kBoatStatus, kServerStatus };
+
+struct TopicSpec {
+  const char* name;
+  const dds_topic_descriptor_t* type;
+  bool reliable;
+  bool transient_local;
+  int keep_last;  ///< history depth per instance; 0 = keep all
+};
+
+const TopicSpec& topicSpec(Topic topic);
+
+/// A new QoS object for the topic (the caller deletes it with dds_delete_qos).
+dds_qos_t* createQos(const TopicSpec& spec);
+
+}  // namespace rivermap::dds

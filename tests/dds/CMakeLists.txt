@@ -1,0 +1,1 @@
+rivermap_gtest(test_dds SOURCES dds_test.cpp DEPS rivermap::dds)

@@ -1,0 +1,64 @@
+#pragma once
+// Shore corrections on board. The odometry runs in its own odom frame; the boat's map pose is
+// T_map_lidar = T_map_odom * T_odom_lidar. A correction says where the LiDAR was at the scan's time, which
+// lies in the past by the upload, queueing and matching delay: T_map_odom is re-solved at that time from the
+// odometry history (delay compensation), so the odometry since then carries over unchanged.
+// A correction that disagrees with the boat's own estimate beyond both covariances is refused: the boat's
+// uncertainty grows with the distance since its last absolute anchor (an RTK FIX or an accepted correction).
+#include <Eigen/Geometry>
+#include <deque>
+#include <string>
+
+namespace rivermap::positioning {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct MapCorrectionConfig {
+  double history_s = 120.0;           ///< odometry kept for delay compensation [s]
+  double anchor_sigma_m = 0.03;       ///< position sigma right after an anchor [m]
+  double sigma_per_m = 0.01;          ///< growth per metre travelled since [m/m]
+  double anchor_sigma_rad = 0.003;    ///< attitude sigma right after an anchor [rad]
+  double sigma_rad_per_m = 0.0002;    ///< growth per metre [rad/m]
+  double gate_chi2 = 22.46;           ///< Mahalanobis gate over 6 DoF (99.9 %)
+};
+
+enum class CorrectionVerdict { kApplied, kRefusedDisagrees, kRefusedOutOfHistory };
+const char* toString(CorrectionVerdict verdict);
+
+class MapCorrector {
+ public:
+  explicit MapCorrector(const MapCorrectionConfig& config = {});
+
+  /// One odometry pose (odom frame), in time order; also advances the travelled distance.
+  void addOdometry(double stamp_s, const Eigen::Isometry3d& T_odom_lidar);
+  /// An absolute fix of the current pose (e.g. RTK FIX through the lever arm): re-anchors the frame here.
+  void anchorAt(double stamp_s, const Eigen::Isometry3d& T_map_lidar);
+
+  Eigen::Isometry3d mapPose(const Eigen::Isometry3d& T_odom_lidar) const { return T_map_odom_ * T_odom_lidar; }
+  const Eigen::Isometry3d& T_map_odom() const { return T_map_odom_; }
+  /// The boat's own covariance at `stamp_s` over (x, y, z, roll, pitch, yaw), LiDAR frame.
+  Matrix6d covarianceAt(double stamp_s) const;
+
+  /// Applies (or refuses) the server's pose of the LiDAR at `scan_stamp_s`. `mahalanobis2` gets the
+  /// squared distance that was gated.
+  CorrectionVerdict apply(double scan_stamp_s, const Eigen::Isometry3d& T_map_lidar, const Matrix6d& covariance,
+                          double* mahalanobis2 = nullptr);
+
+ private:
+  struct Sample {
+    double stamp_s;
+    Eigen::Isometry3d T_odom_lidar;
+    double distance_m;  ///< travelled since the start
+  };
+  bool odometryAt(double stamp_s, Eigen::Isometry3d& T_odom_lidar, double& distance_m) const;
+
+  MapCorrectionConfig config_;
+  std::deque<Sample> history_;
+  Eigen::Isometry3d T_map_odom_ = Eigen::Isometry3d::Identity();
+  double anchor_distance_m_ = 0.0;
+};
+
+/// The 6-vector (translation [m], rotation vector [rad]) of T, in T's source frame.
+Eigen::Matrix<double, 6, 1> poseError(const Eigen::Isometry3d& T);
+
+}  // namespace rivermap::positioning

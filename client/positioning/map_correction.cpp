@@ -13,10 +13,10 @@ const char* toString(CorrectionVerdict verdict) {
   return "?";
 }
 
-Eigen::Matrix<double, 6, 1> poseError(const Eigen::Isometry3d& T) {
+Eigen::Matrix<double, 6, 1> poseDifference(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   Eigen::Matrix<double, 6, 1> e;
-  e.head<3>() = T.translation();
-  const Eigen::AngleAxisd aa(T.linear());
+  e.head<3>() = a.translation() - b.translation();
+  const Eigen::AngleAxisd aa(a.linear() * b.linear().transpose());
   e.tail<3>() = aa.angle() * aa.axis();
   return e;
 }
@@ -83,9 +83,9 @@ CorrectionVerdict MapCorrector::apply(double scan_stamp_s, const Eigen::Isometry
   Eigen::Isometry3d T_odom_lidar;
   double distance = 0.0;
   if (!odometryAt(scan_stamp_s, T_odom_lidar, distance)) return CorrectionVerdict::kRefusedOutOfHistory;
-  // The disagreement, in the LiDAR frame at the scan time: ours relative to the server's.
+  // The disagreement at the scan time, ours minus the server's, in the covariances' convention.
   const Eigen::Isometry3d ours = T_map_odom_ * T_odom_lidar;
-  const Eigen::Matrix<double, 6, 1> r = poseError(T_map_lidar.inverse() * ours);
+  const Eigen::Matrix<double, 6, 1> r = poseDifference(ours, T_map_lidar);
   const Matrix6d S = covarianceAt(scan_stamp_s) + covariance;
   const double d2 = r.dot(S.ldlt().solve(r));
   if (mahalanobis2 != nullptr) *mahalanobis2 = d2;

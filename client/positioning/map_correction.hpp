@@ -36,7 +36,8 @@ class MapCorrector {
 
   Eigen::Isometry3d mapPose(const Eigen::Isometry3d& T_odom_lidar) const { return T_map_odom_ * T_odom_lidar; }
   const Eigen::Isometry3d& T_map_odom() const { return T_map_odom_; }
-  /// The boat's own covariance at `stamp_s` over (x, y, z, roll, pitch, yaw), LiDAR frame.
+  /// The boat's own covariance at `stamp_s` over (x, y, z [m], rotation about the map axes [rad]); isotropic
+  /// per block, so it is the same in any frame.
   Matrix6d covarianceAt(double stamp_s) const;
 
   /// Applies (or refuses) the server's pose of the LiDAR at `scan_stamp_s`. `mahalanobis2` gets the
@@ -58,7 +59,8 @@ class MapCorrector {
   double anchor_distance_m_ = 0.0;
 };
 
-/// The 6-vector (translation [m], rotation vector [rad]) of T, in T's source frame.
-Eigen::Matrix<double, 6, 1> poseError(const Eigen::Isometry3d& T);
+/// a minus b as (position difference in the map frame [m], rotation vector of R_a R_b^T about the map axes
+/// [rad]): the tangent-space convention of the covariances in rivermap's PoseWithCovariance.
+Eigen::Matrix<double, 6, 1> poseDifference(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
 
 }  // namespace rivermap::positioning

@@ -15,6 +15,7 @@ const TopicSpec& topicSpec(Topic topic) {
       {"rivermap/tile_chunk", &rivermap_msg_TileChunk_desc, true, false, 0},
       {"rivermap/boat_status", &rivermap_msg_BoatStatus_desc, false, false, 1},
       {"rivermap/server_status", &rivermap_msg_ServerStatus_desc, true, true, 1},
+      {"rivermap/fleet_status", &rivermap_msg_FleetEntry_desc, true, true, 1},
   };
   return kSpecs[static_cast<int>(topic)];
 }

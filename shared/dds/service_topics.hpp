@@ -7,7 +7,9 @@
 
 namespace rivermap::dds {
 
-enum class Topic { kScanUpload, kCorrection, kTileCatalog, kTileRequest, kTileChunk, kBoatStatus, kServerStatus };
+enum class Topic {
+  kScanUpload, kCorrection, kTileCatalog, kTileRequest, kTileChunk, kBoatStatus, kServerStatus, kFleetStatus
+};
 
 struct TopicSpec {
   const char* name;

@@ -31,12 +31,28 @@ void MapCorrector::addOdometry(double stamp_s, const Eigen::Isometry3d& T_odom_l
   while (history_.size() > 2 && history_.front().stamp_s < stamp_s - config_.history_s) history_.pop_front();
 }
 
+namespace {
+// Products of rotations drift off orthonormality, and Isometry3d::inverse() assumes it: re-normalize
+// whenever the frame is re-solved, or the error compounds from sweep to sweep.
+Eigen::Isometry3d orthonormalized(const Eigen::Isometry3d& T) {
+  Eigen::Isometry3d out = T;
+  out.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
+  return out;
+}
+}  // namespace
+
 void MapCorrector::anchorAt(double stamp_s, const Eigen::Isometry3d& T_map_lidar) {
   Eigen::Isometry3d T_odom_lidar;
   double distance = 0.0;
   if (!odometryAt(stamp_s, T_odom_lidar, distance)) return;
-  T_map_odom_ = T_map_lidar * T_odom_lidar.inverse();
+  T_map_odom_ = orthonormalized(T_map_lidar * T_odom_lidar.inverse());
   anchor_distance_m_ = distance;
+}
+
+void MapCorrector::resetUncertaintyAt(double stamp_s) {
+  Eigen::Isometry3d unused;
+  double distance = 0.0;
+  if (odometryAt(stamp_s, unused, distance)) anchor_distance_m_ = distance;
 }
 
 bool MapCorrector::odometryAt(double stamp_s, Eigen::Isometry3d& T_odom_lidar, double& distance_m) const {
@@ -90,7 +106,7 @@ CorrectionVerdict MapCorrector::apply(double scan_stamp_s, const Eigen::Isometry
   const double d2 = r.dot(S.ldlt().solve(r));
   if (mahalanobis2 != nullptr) *mahalanobis2 = d2;
   if (!(d2 <= config_.gate_chi2)) return CorrectionVerdict::kRefusedDisagrees;
-  T_map_odom_ = T_map_lidar * T_odom_lidar.inverse();
+  T_map_odom_ = orthonormalized(T_map_lidar * T_odom_lidar.inverse());
   anchor_distance_m_ = distance;
   return CorrectionVerdict::kApplied;
 }

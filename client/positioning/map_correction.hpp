@@ -31,8 +31,11 @@ class MapCorrector {
 
   /// One odometry pose (odom frame), in time order; also advances the travelled distance.
   void addOdometry(double stamp_s, const Eigen::Isometry3d& T_odom_lidar);
-  /// An absolute fix of the current pose (e.g. RTK FIX through the lever arm): re-anchors the frame here.
+  /// An absolute fix of the pose at `stamp_s`: re-anchors the odom frame there and resets the uncertainty.
   void anchorAt(double stamp_s, const Eigen::Isometry3d& T_map_lidar);
+  /// The pose at `stamp_s` is known to be right (e.g. it was seeded by RTK FIX): only the uncertainty
+  /// starts again from there; the frame is left as it is.
+  void resetUncertaintyAt(double stamp_s);
 
   Eigen::Isometry3d mapPose(const Eigen::Isometry3d& T_odom_lidar) const { return T_map_odom_ * T_odom_lidar; }
   const Eigen::Isometry3d& T_map_odom() const { return T_map_odom_; }

@@ -1,0 +1,75 @@
+#include "client/pipeline/online_localizer.hpp"
+
+#include "client/positioning/gnss_seed.hpp"
+#include "shared/core/input_error.hpp"
+#include "shared/nmea/nmea_log.hpp"
+
+namespace rivermap::pipeline {
+
+namespace {
+
+odometry::OdometryConfig odometryConfigFor(const dataset::PassDataset& pass, const OnlineLocalizerConfig& config) {
+  const auto& manifest = pass.manifest();
+  const auto& lidar = manifest.lidar(config.pass.lidar);
+  odometry::OdometryConfig odometry = config.pass.odometry;
+  odometry.sweep_duration_s = 1.0 / lidar.rate_hz;
+  odometry.icp.level_prior = config.pass.level_prior;
+  odometry.icp.level_height_m = manifest.water_level_m + lidar.T_body_sensor.translation().z();
+  return odometry;
+}
+
+}  // namespace
+
+OnlineLocalizer::OnlineLocalizer(const dataset::PassDataset& pass, const OnlineLocalizerConfig& config)
+    : config_(config), odometry_(odometryConfigFor(pass, config)), corrector_(config.correction) {
+  const auto& manifest = pass.manifest();
+  const auto& frames = pass.frames(config.pass.lidar);
+  extrinsics_ = {manifest.gnss.T_body_antenna, manifest.lidar(config.pass.lidar).T_body_sensor};
+  gnss_ = positioning::toObservations(nmea::readNmeaLog(pass.resolve(manifest.gnss.log)),
+                                      geo::MapProjection(manifest.projection));
+  double start_stamp = 0.0;
+  const auto start = positioning::startPoseFromFix(gnss_, extrinsics_, &start_stamp);
+  if (!start)
+    throw InputError(pass.folder().string() + ": no RTK FIX baseline to start from in the GNSS log (the boat needs "
+                     "one to place itself in the map)");
+  first_frame_ = config.pass.first_frame;
+  while (first_frame_ < frames.size() && frames[first_frame_].stamp_s < start_stamp) ++first_frame_;
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d start_pose = *start;
+  if (first_frame_ + 1 < frames.size()) {
+    const auto here = positioning::lidarPositionFromFix(gnss_, frames[first_frame_].stamp_s, start->linear(), extrinsics_);
+    const auto next = positioning::lidarPositionFromFix(gnss_, frames[first_frame_ + 1].stamp_s, start->linear(), extrinsics_);
+    if (here && next) motion.translation() = start->linear().transpose() * (*next - *here);
+    if (here) start_pose.translation() = *here;
+  }
+  // The odom frame starts as the map frame; corrections move it.
+  odometry_.reset(start_pose, motion);
+}
+
+OnlineStep OnlineLocalizer::step(const io::LidarCloud& cloud, double stamp_s) {
+  OnlineStep out;
+  out.stamp_s = stamp_s;
+  std::optional<Eigen::Isometry3d> prior_odom;
+  if (previous_odom_) {
+    const Eigen::Isometry3d previous_map = corrector_.mapPose(*previous_odom_);
+    if (const auto p = positioning::lidarPositionFromFix(gnss_, stamp_s, previous_map.linear(), extrinsics_)) {
+      Eigen::Isometry3d prior_map = previous_map;
+      prior_map.translation() = *p;
+      prior_odom = corrector_.T_map_odom().inverse() * prior_map;
+    }
+  }
+  out.seeded_by_gnss = prior_odom.has_value();
+  out.estimate = odometry_.match(cloud, stamp_s, prior_odom);
+  Eigen::Isometry3d decided = out.estimate.T_map_lidar;  // odom frame
+  if (prior_odom) decided.translation() += config_.pass.gnss_blend * (prior_odom->translation() - decided.translation());
+  odometry_.integrate(stamp_s, decided, &out.estimate);
+  corrector_.addOdometry(stamp_s, decided);
+  out.T_map_lidar = corrector_.mapPose(decided);
+  // An RTK FIX pins the pose: the boat's uncertainty starts again from here.
+  if (out.seeded_by_gnss) corrector_.resetUncertaintyAt(stamp_s);
+  previous_odom_ = decided;
+  last_outdoor_ = out.seeded_by_gnss;
+  return out;
+}
+
+}  // namespace rivermap::pipeline

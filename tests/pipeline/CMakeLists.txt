@@ -1,0 +1,1 @@
+rivermap_gtest(test_pipeline SOURCES online_localizer_test.cpp DEPS rivermap::pipeline rivermap::sim)

@@ -2,3 +2,4 @@
 add_subdirectory(rivermap-odometry)
 add_subdirectory(rivermap-import)
 add_subdirectory(rivermap-register)
+add_subdirectory(rivermap-client)

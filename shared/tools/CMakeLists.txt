@@ -2,3 +2,4 @@
 add_subdirectory(rivermap-nmea)
 add_subdirectory(rivermap-eval)
 add_subdirectory(rivermap-sim)
+add_subdirectory(rivermap-fleet)

@@ -27,12 +27,14 @@ OnlineLocalizer::OnlineLocalizer(const dataset::PassDataset& pass, const OnlineL
   extrinsics_ = {manifest.gnss.T_body_antenna, manifest.lidar(config.pass.lidar).T_body_sensor};
   gnss_ = positioning::toObservations(nmea::readNmeaLog(pass.resolve(manifest.gnss.log)),
                                       geo::MapProjection(manifest.projection));
+  // A boat starting mid-pass (the fleet splits passes) starts at the first FIX baseline from its first sweep.
+  first_frame_ = std::min(config.pass.first_frame, frames.size());
+  const double not_before_s = first_frame_ == 0 ? -1e300 : first_frame_ < frames.size() ? frames[first_frame_].stamp_s : 1e300;
   double start_stamp = 0.0;
-  const auto start = positioning::startPoseFromFix(gnss_, extrinsics_, &start_stamp);
+  const auto start = positioning::startPoseFromFix(gnss_, extrinsics_, &start_stamp, not_before_s);
   if (!start)
-    throw InputError(pass.folder().string() + ": no RTK FIX baseline to start from in the GNSS log (the boat needs "
-                     "one to place itself in the map)");
-  first_frame_ = config.pass.first_frame;
+    throw InputError(pass.folder().string() + ": no RTK FIX baseline to start from in the GNSS log after sweep " +
+                     std::to_string(first_frame_) + " (the boat needs one to place itself in the map)");
   while (first_frame_ < frames.size() && frames[first_frame_].stamp_s < start_stamp) ++first_frame_;
   Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d start_pose = *start;

@@ -24,8 +24,13 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
                                             geo::MapProjection(manifest.projection));
 
   // Start: the first FIX baseline (both modes: conventional SLAM needs a start pose in the map too).
+  // From the first sweep asked for: a run over part of a pass starts where that part starts.
   double start_stamp = 0.0;
-  std::optional<Eigen::Isometry3d> start = positioning::startPoseFromFix(result.gnss, result.extrinsics, &start_stamp);
+  const double not_before_s = config.first_frame == 0            ? -1e300
+                              : config.first_frame < frames.size() ? frames[config.first_frame].stamp_s
+                                                                   : 1e300;
+  std::optional<Eigen::Isometry3d> start =
+      positioning::startPoseFromFix(result.gnss, result.extrinsics, &start_stamp, not_before_s);
   if (!start && config.mode == Mode::kGnssSlam)
     throw InputError(pass.folder().string() + ": no RTK FIX baseline to start from in the GNSS log (GNSS/SLAM needs one; "
                      "--mode conventional runs without GNSS in a local frame)");

@@ -21,9 +21,10 @@ std::optional<Eigen::Vector3d> lidarPositionFromFix(const std::vector<GnssObserv
 }
 
 std::optional<Eigen::Isometry3d> startPoseFromFix(const std::vector<GnssObservation>& observations,
-                                                  const Extrinsics& extrinsics, double* stamp_s) {
+                                                  const Extrinsics& extrinsics, double* stamp_s, double not_before_s) {
   std::vector<BaselinePoint> history;
   for (const auto& o : observations) {
+    if (o.stamp_s < not_before_s) continue;
     if (!o.isFix()) {
       history.clear();  // a baseline across a cover would mix two stretches of river
       continue;

@@ -21,9 +21,11 @@ std::optional<Eigen::Vector3d> lidarPositionFromFix(const std::vector<GnssObserv
                                                     const Eigen::Matrix3d& R_map_lidar, const Extrinsics& extrinsics,
                                                     const SeedSettings& settings = {});
 
-/// T_map_lidar at the first FIX epoch whose baseline heading is valid (moving, not turning on the spot),
-/// level (roll = pitch = 0); nullopt when the pass has no such epoch. `stamp_s` receives its time.
+/// T_map_lidar at the first FIX epoch at or after `not_before_s` whose baseline heading is valid (moving,
+/// not turning on the spot), level (roll = pitch = 0); nullopt when there is no such epoch. `stamp_s`
+/// receives its time.
 std::optional<Eigen::Isometry3d> startPoseFromFix(const std::vector<GnssObservation>& observations,
-                                                  const Extrinsics& extrinsics, double* stamp_s = nullptr);
+                                                  const Extrinsics& extrinsics, double* stamp_s = nullptr,
+                                                  double not_before_s = -1e300);
 
 }  // namespace rivermap::positioning

@@ -123,11 +123,14 @@ BuildSettings buildFrom(const Fields& f) {
   b.min_range_m = f.number("min_range_m");
   b.max_range_m = f.positive("max_range_m");
   b.min_points_per_voxel = static_cast<int>(f.integer("min_points_per_voxel", 1, 1000000));
+  b.smoothing_radius_m = f.number("smoothing_radius_m");
   b.transient_removal = f.boolean("transient_removal");
   b.octree_resolution_m = f.positive("octree_resolution_m");
   b.octree_sweep_step = static_cast<int>(f.integer("octree_sweep_step", 1, 1000000));
   b.octree_max_range_m = f.positive("octree_max_range_m");
   b.octree_band_margin_m = f.number("octree_band_margin_m");
+  b.octree_free_margin_m = f.number("octree_free_margin_m");
+  b.octree_free_margin_per_m = f.number("octree_free_margin_per_m");
   b.free_probability = f.fraction("free_probability");
   return b;
 }
@@ -217,9 +220,11 @@ void writeMapManifest(const std::filesystem::path& path, const MapManifest& m) {
       {"height_band", {{"above_water_min_m", m.band.above_water_min_m}, {"above_water_max_m", m.band.above_water_max_m},
                        {"map_z_min_m", m.band.map_z_min_m}, {"map_z_max_m", m.band.map_z_max_m}}},
       {"build", {{"lidar", b.lidar}, {"min_range_m", b.min_range_m}, {"max_range_m", b.max_range_m},
-                 {"min_points_per_voxel", b.min_points_per_voxel}, {"transient_removal", b.transient_removal},
+                 {"min_points_per_voxel", b.min_points_per_voxel}, {"smoothing_radius_m", b.smoothing_radius_m},
+                 {"transient_removal", b.transient_removal},
                  {"octree_resolution_m", b.octree_resolution_m}, {"octree_sweep_step", b.octree_sweep_step},
                  {"octree_max_range_m", b.octree_max_range_m}, {"octree_band_margin_m", b.octree_band_margin_m},
+                 {"octree_free_margin_m", b.octree_free_margin_m}, {"octree_free_margin_per_m", b.octree_free_margin_per_m},
                  {"free_probability", b.free_probability}}},
       {"passes", passes},
       {"tiles", tiles}};

@@ -28,11 +28,14 @@ struct BuildSettings {
   double min_range_m = 0.0;           ///< returns closer than this were dropped (the boat itself)
   double max_range_m = 0.0;           ///< and farther than this
   int min_points_per_voxel = 1;       ///< voxels with fewer returns were dropped (spikes)
+  double smoothing_radius_m = 0.0;    ///< a point is the mean of the returns of neighbouring voxels this near
   bool transient_removal = true;      ///< points whose voxel was later seen free were dropped
   double octree_resolution_m = 0.2;   ///< leaf size of the .bt trees
   int octree_sweep_step = 1;          ///< every n-th sweep went into the occupancy trees
   double octree_max_range_m = 0.0;    ///< rays longer than this were not cast
   double octree_band_margin_m = 0.0;  ///< the trees cover the height band widened by this, below and above
+  double octree_free_margin_m = 0.0;      ///< a ray marked nothing free within max(this, per_m * range) of its end
+  double octree_free_margin_per_m = 0.0;
   double free_probability = 0.0;      ///< a map point is dropped when its voxel ends below this occupancy
 };
 

@@ -1,0 +1,154 @@
+#include "server/mapping/map_folder_writer.hpp"
+
+#include <fcntl.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <optional>
+
+#include "server/mapping/projection_match.hpp"
+#include "shared/core/input_error.hpp"
+#include "shared/io/atomic_file.hpp"
+#include "shared/io/lidar_pcd.hpp"
+#include "shared/map/autoware_metadata.hpp"
+#include "shared/map/map_folder.hpp"
+#include "shared/map/sha256.hpp"
+
+namespace rivermap::mapping {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string utcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+/// The old manifest when `folder` is a map; nullopt when it does not exist or is an empty directory.
+std::optional<map::MapManifest> existingMap(const fs::path& folder) {
+  if (!fs::exists(folder)) return std::nullopt;
+  if (!fs::is_directory(folder)) throw InputError(folder.string() + ": exists and is not a folder; refusing to replace it with a map");
+  if (fs::exists(folder / map::kManifestFile)) return map::readMapFolder(folder);
+  if (!fs::is_empty(folder))
+    throw InputError(folder.string() + ": exists, is not empty and has no " + map::kManifestFile +
+                     ": not a map folder; refusing to replace it (choose another output folder)");
+  return std::nullopt;
+}
+
+/// Removes the staging folder unless released (an error before the exchange leaves nothing behind).
+class StagingFolder {
+ public:
+  explicit StagingFolder(fs::path path) : path_(std::move(path)) {
+    fs::remove_all(path_);
+    fs::create_directories(path_ / map::kTilesFolder);
+  }
+  ~StagingFolder() {
+    std::error_code ignored;
+    if (!path_.empty()) fs::remove_all(path_, ignored);
+  }
+  StagingFolder(const StagingFolder&) = delete;
+  StagingFolder& operator=(const StagingFolder&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+/// Swaps the two folders in one step where the filesystem can (Linux renameat2); otherwise two renames with a
+/// moment in between where `folder` does not exist.
+void exchange(const fs::path& staging, const fs::path& folder) {
+  if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, folder.c_str(), RENAME_EXCHANGE) == 0) return;
+  if (errno != EINVAL && errno != ENOSYS)
+    throw std::runtime_error("cannot exchange " + staging.string() + " and " + folder.string() + ": " + std::strerror(errno));
+  const fs::path aside = folder.string() + ".old-" + std::to_string(::getpid());
+  fs::rename(folder, aside);
+  fs::rename(staging, folder);
+  fs::rename(aside, staging);
+}
+
+}  // namespace
+
+void checkOutputFolder(const fs::path& folder, const geo::ProjectionSpec& projection) {
+  const auto old = existingMap(folder);
+  if (old && !sameProjection(old->projection, projection))
+    throw InputError((folder / map::kManifestFile).string() + ": the map is in another frame (" +
+                     describeProjection(old->projection) + ") than the passes (" + describeProjection(projection) +
+                     "); refusing to rebuild it: write the new map to another folder");
+}
+
+WriteSummary writeMapFolder(const fs::path& folder_in, const BuiltMap& built) {
+  const fs::path folder = fs::absolute(folder_in).lexically_normal();
+  const fs::path target = folder.has_filename() ? folder : folder.parent_path();  // "map/" -> "map"
+  checkOutputFolder(target, built.projection);
+  const auto old = existingMap(target);
+  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  StagingFolder staging(target.string() + ".partial-" + std::to_string(::getpid()));
+
+  map::MapManifest manifest;
+  manifest.built_utc = utcNow();
+  manifest.projection = built.projection;
+  manifest.tile_size_m = built.tile_size_m;
+  manifest.voxel_size_m = built.voxel_size_m;
+  manifest.band = built.band;
+  manifest.build = built.settings;
+  manifest.passes = built.passes;
+  WriteSummary summary;
+  std::vector<map::TileId> ids;
+  for (const auto& tile : built.tiles) {
+    map::TileEntry entry;
+    entry.id = tile.id;
+    entry.pcd = map::tilePcdPath(tile.id);
+    entry.bt = map::tileBtPath(tile.id);
+    entry.points = tile.points.size();
+    io::writeXyzPcd(staging.path() / entry.pcd, tile.points);
+    io::writeFileAtomically(staging.path() / entry.bt, tile.bt);
+    entry.pcd_sha256 = map::sha256FileHex(staging.path() / entry.pcd);
+    entry.bt_sha256 = map::sha256Hex(tile.bt);
+    summary.bytes += fs::file_size(staging.path() / entry.pcd) + tile.bt.size();
+    entry.bounds_min_m = entry.bounds_max_m = tile.points.front().cast<double>();
+    for (const auto& p : tile.points) {
+      entry.bounds_min_m = entry.bounds_min_m.cwiseMin(p.cast<double>());
+      entry.bounds_max_m = entry.bounds_max_m.cwiseMax(p.cast<double>());
+    }
+    const map::TileEntry* before = old ? old->findTile(tile.id) : nullptr;
+    if (!before) {
+      entry.version = 1;
+      ++summary.tiles_added;
+    } else if (before->pcd_sha256 == entry.pcd_sha256 && before->bt_sha256 == entry.bt_sha256) {
+      entry.version = before->version;
+      ++summary.tiles_unchanged;
+    } else {
+      entry.version = before->version + 1;
+      ++summary.tiles_changed;
+    }
+    ids.push_back(tile.id);
+    manifest.tiles.push_back(std::move(entry));
+  }
+  if (old)
+    for (const auto& tile : old->tiles)
+      if (!manifest.findTile(tile.id)) ++summary.tiles_removed;
+  summary.changed = !old || summary.tiles_added + summary.tiles_changed + summary.tiles_removed > 0 ||
+                    old->tile_size_m != manifest.tile_size_m;
+  if (!summary.changed) {
+    summary.map_version = old->map_version;
+    return summary;  // the staging folder goes; the map stays byte for byte as it was
+  }
+  manifest.map_version = old ? old->map_version + 1 : 1;
+  summary.map_version = manifest.map_version;
+  map::writeAutowareMetadata(staging.path() / map::kAutowareMetadataFile, ids, manifest.tile_size_m);
+  map::writeMapManifest(staging.path() / map::kManifestFile, manifest);  // last: a folder with map.json is complete
+
+  if (fs::exists(target)) exchange(staging.path(), target);  // staging now holds the old map, removed below
+  else fs::rename(staging.path(), target);
+  return summary;
+}
+
+}  // namespace rivermap::mapping

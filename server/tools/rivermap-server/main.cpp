@@ -1,0 +1,82 @@
+// rivermap-server: the shore server. Loads a map folder, answers the fleet's relocalization requests over
+// DDS with a worker pool, serves tiles, publishes the catalog, the fleet status and its own health; stops
+// cleanly on SIGTERM or SIGINT.
+#include <malloc.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+#include "server/service/shore_server.hpp"
+#include "shared/core/input_error.hpp"
+#include "shared/dds/dds_profile.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop.store(true); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);  // scans and tiles stay in the heap between requests
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+  CLI::App app{
+      "rivermap-server: the shore server of rivermap. Loads a map folder (docs/map-format.md, built by\n"
+      "rivermap-map), answers relocalization requests from every boat over DDS (topics and QoS:\n"
+      "docs/dds-topics.md) with a pool of worker threads, serves map tiles to boats that lack them, and\n"
+      "publishes the tile catalog, the fleet status and its own health once per second. DDS settings come\n"
+      "from a Cyclone DDS profile (deploy/dds/loopback.xml for one machine, deploy/dds/field.xml for the\n"
+      "field). Stops cleanly on SIGTERM / SIGINT."};
+  rivermap::service::ShoreServerConfig config;
+  std::string profile, boats;
+  std::size_t budget_mb = 1024;
+  bool quiet = false;
+  app.add_option("map", config.map_folder, "map folder (map.json, tiles/)")->required();
+  app.add_option("--dds-profile", profile, "Cyclone DDS profile (XML; ${VAR:-default} references are expanded)");
+  app.add_option("--domain", config.domain_id, "DDS domain id")->capture_default_str();
+  app.add_option("--workers", config.workers, "relocalization threads")->capture_default_str();
+  app.add_option("--queue", config.queue_capacity, "requests queued before new ones are answered 'busy'")
+      ->capture_default_str();
+  app.add_option("--boats", boats, "comma-separated boat ids served (others are rejected); default: any boat");
+  app.add_option("--memory-budget-mb", budget_mb, "memory for loaded tiles; least recently used tiles leave")
+      ->capture_default_str();
+  app.add_option("--server-id", config.server_id, "name in the server status")->capture_default_str();
+  app.add_option("--map-id", config.map_id, "name of the map in the tile catalog")->capture_default_str();
+  app.add_flag("-q,--quiet", quiet, "no status lines on stderr");
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGTERM, onSignal);
+  std::signal(SIGINT, onSignal);
+  try {
+    if (!profile.empty()) config.dds_profile_xml = rivermap::dds::loadProfile(profile);
+    std::stringstream list(boats);
+    for (std::string boat; std::getline(list, boat, ',');)
+      if (!boat.empty()) config.boats.insert(boat);
+    config.tiles.memory_budget_bytes = budget_mb * 1024 * 1024;
+    rivermap::service::ShoreServer server(config);
+    if (!quiet)
+      std::fprintf(stderr, "rivermap-server: map %s (version %lld, %zu tiles), %zu workers, domain %d: serving\n",
+                   config.map_folder.string().c_str(), server.manifest().map_version, server.manifest().tiles.size(),
+                   config.workers, static_cast<int>(config.domain_id));
+    server.run(g_stop);
+    const auto c = server.counters();
+    if (!quiet)
+      std::fprintf(stderr,
+                   "rivermap-server: stopped: %llu answered (%llu ok), %llu rejected (%llu busy), %llu tile requests, "
+                   "%llu chunks\n",
+                   static_cast<unsigned long long>(c.answered), static_cast<unsigned long long>(c.ok),
+                   static_cast<unsigned long long>(c.rejected), static_cast<unsigned long long>(c.busy),
+                   static_cast<unsigned long long>(c.tile_requests), static_cast<unsigned long long>(c.chunks_sent));
+  } catch (const rivermap::InputError& error) {
+    std::fprintf(stderr, "rivermap-server: %s\n", error.what());
+    return 1;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "rivermap-server: %s\n", error.what());
+    return 1;
+  }
+  return 0;
+}

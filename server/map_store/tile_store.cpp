@@ -1,0 +1,131 @@
+#include "server/map_store/tile_store.hpp"
+
+#include <cmath>
+
+#include "server/map_store/map_tile.hpp"
+#include "shared/core/input_error.hpp"
+
+namespace rivermap::map_store {
+
+TileStore::TileStore(std::filesystem::path map_folder, TileStoreConfig config)
+    : folder_(std::move(map_folder)), config_(config), manifest_(map::readMapFolder(folder_)) {
+  geometry_.tile_size_m = manifest_.tile_size_m;
+  geometry_.band_min_z_m = manifest_.band.map_z_min_m;
+  geometry_.band_max_z_m = manifest_.band.map_z_max_m;
+  stats_.tiles_in_map = manifest_.tiles.size();
+}
+
+std::shared_ptr<const MapTile> TileStore::load(const map::TileEntry& entry) {
+  if (config_.verify_checksums) map::verifyTile(folder_, entry);
+  const std::vector<Eigen::Vector3f> points = map::readTilePoints(folder_, entry);
+  return std::make_shared<const MapTile>(entry.id, points, geometry_, config_.tile);
+}
+
+std::shared_ptr<const MapTile> TileStore::tile(map::TileId id) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const auto found = loaded_.find(id);
+  if (found != loaded_.end()) {
+    lru_.splice(lru_.begin(), lru_, found->second.lru);
+    ++stats_.hits;
+    const auto future = found->second.tile;
+    lock.unlock();
+    return future.get();  // waits when another reader is still loading it
+  }
+  const map::TileEntry* entry = manifest_.findTile(id);
+  if (entry == nullptr) return nullptr;
+
+  std::promise<std::shared_ptr<const MapTile>> promise;
+  Entry& slot = loaded_[id];
+  slot.tile = promise.get_future().share();
+  lru_.push_front(id);
+  slot.lru = lru_.begin();
+  lock.unlock();
+
+  const auto started = std::chrono::steady_clock::now();
+  std::shared_ptr<const MapTile> tile;
+  try {
+    tile = load(*entry);
+  } catch (...) {
+    promise.set_exception(std::current_exception());
+    lock.lock();
+    const auto it = loaded_.find(id);
+    lru_.erase(it->second.lru);
+    loaded_.erase(it);
+    ++stats_.failures;
+    throw;
+  }
+  promise.set_value(tile);
+  const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+
+  lock.lock();
+  Entry& done = loaded_.at(id);
+  done.bytes = tile->memoryBytes();
+  stats_.memory_bytes += done.bytes;
+  ++stats_.loads;
+  stats_.load_ms_total += load_ms;
+  evictOverBudget();
+  return tile;
+}
+
+void TileStore::evictOverBudget() {
+  // From the least recently used end; never the most recent tile (the one just asked for), never one that is
+  // still loading. Readers holding an evicted tile keep it alive until they let go.
+  auto it = lru_.end();
+  while (stats_.memory_bytes > config_.memory_budget_bytes && it != lru_.begin()) {
+    --it;
+    if (it == lru_.begin()) break;
+    const auto entry = loaded_.find(*it);
+    if (entry->second.tile.wait_for(std::chrono::seconds(0)) != std::future_status::ready) continue;
+    stats_.memory_bytes -= entry->second.bytes;
+    ++stats_.evictions;
+    loaded_.erase(entry);
+    it = lru_.erase(it);
+  }
+}
+
+std::vector<map::TileId> TileStore::tileIdsAround(const Eigen::Vector2d& center_m, double radius_m) const {
+  std::vector<map::TileId> ids;
+  if (!center_m.allFinite() || !std::isfinite(radius_m) || radius_m < 0.0) return ids;
+  const double size = manifest_.tile_size_m;
+  for (const auto& tile : manifest_.tiles) {
+    const Eigen::Vector2d lower = map::tileLowerLeft_m(tile.id, size);
+    // Distance from the centre to the tile's square.
+    const double dx = std::max({lower.x() - center_m.x(), 0.0, center_m.x() - (lower.x() + size)});
+    const double dy = std::max({lower.y() - center_m.y(), 0.0, center_m.y() - (lower.y() + size)});
+    if (dx * dx + dy * dy <= radius_m * radius_m) ids.push_back(tile.id);
+  }
+  return ids;
+}
+
+void TileStore::tilesIn(const Eigen::Vector2d& min_m, const Eigen::Vector2d& max_m,
+                        std::vector<std::shared_ptr<const MapTile>>& out) {
+  const double size = manifest_.tile_size_m;
+  for (const auto& entry : manifest_.tiles) {
+    const Eigen::Vector2d lower = map::tileLowerLeft_m(entry.id, size);
+    if (lower.x() > max_m.x() || lower.x() + size < min_m.x() || lower.y() > max_m.y() || lower.y() + size < min_m.y())
+      continue;
+    if (auto t = tile(entry.id)) out.push_back(std::move(t));
+  }
+}
+
+std::vector<std::shared_ptr<const MapTile>> TileStore::tilesAround(const Eigen::Vector2d& center_m, double radius_m,
+                                                                   std::vector<std::string>* errors) {
+  std::vector<std::shared_ptr<const MapTile>> tiles;
+  for (const map::TileId id : tileIdsAround(center_m, radius_m)) {
+    try {
+      if (auto t = tile(id)) tiles.push_back(std::move(t));
+    } catch (const std::exception& e) {
+      if (errors != nullptr) errors->push_back(e.what());
+    }
+  }
+  return tiles;
+}
+
+TileStoreStats TileStore::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  TileStoreStats s = stats_;
+  s.tiles_loaded = loaded_.size();
+  return s;
+}
+
+}  // namespace rivermap::map_store

@@ -1,0 +1,79 @@
+#pragma once
+// The server's view of a map folder: tiles are loaded on demand around a position, verified against their
+// SHA-256 in map.json, turned into search structures once (MapTile), and kept within a memory budget, least
+// recently used out. Readers on many threads share tiles through shared_ptr: an evicted tile stays alive
+// for the readers still holding it, and a tile two readers want at once is loaded once.
+#include <Eigen/Core>
+#include <chrono>
+#include <filesystem>
+#include <future>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "server/map_store/map_tile.hpp"
+#include "shared/map/map_folder.hpp"
+
+namespace rivermap::map_store {
+
+struct TileStoreConfig {
+  std::size_t memory_budget_bytes = std::size_t{1} << 30;  ///< search structures of loaded tiles [bytes]
+  bool verify_checksums = true;                             ///< SHA-256 of every tile file on load
+  MapTileConfig tile;                                       ///< how each tile's search structures are built
+};
+
+struct TileStoreStats {
+  std::size_t tiles_in_map = 0, tiles_loaded = 0, memory_bytes = 0;
+  std::size_t loads = 0, hits = 0, evictions = 0, failures = 0;
+  double load_ms_total = 0.0;  ///< read + verify + build, summed over loads
+};
+
+class TileStore {
+ public:
+  /// Reads map.json (throws InputError naming the file and field).
+  TileStore(std::filesystem::path map_folder, TileStoreConfig config);
+
+  const map::MapManifest& manifest() const { return manifest_; }
+  const MapTileGeometry& geometry() const { return geometry_; }
+  const std::filesystem::path& folder() const { return folder_; }
+
+  /// The tile, loading it if needed; nullptr when the map has no such tile. Throws InputError naming the
+  /// file when the tile is corrupt (checksum, size or format).
+  std::shared_ptr<const MapTile> tile(map::TileId id);
+
+  /// Every tile of the map whose square meets the disc around `center_m` (map x, y). Tiles that fail to
+  /// load are left out and their errors appended to `errors` (a corrupt tile does not take its
+  /// neighbours down with it).
+  std::vector<std::shared_ptr<const MapTile>> tilesAround(const Eigen::Vector2d& center_m, double radius_m,
+                                                          std::vector<std::string>* errors = nullptr);
+  /// Appends the tiles whose square meets the box [min_m, max_m] (map x, y); a corrupt tile throws InputError.
+  void tilesIn(const Eigen::Vector2d& min_m, const Eigen::Vector2d& max_m, std::vector<std::shared_ptr<const MapTile>>& out);
+  /// The map's tile ids that meet the disc (whether loaded or not).
+  std::vector<map::TileId> tileIdsAround(const Eigen::Vector2d& center_m, double radius_m) const;
+
+  TileStoreStats stats() const;
+
+ private:
+  struct Entry {
+    std::shared_future<std::shared_ptr<const MapTile>> tile;
+    std::size_t bytes = 0;
+    std::list<map::TileId>::iterator lru;  ///< position in lru_ (front = most recent)
+  };
+  std::shared_ptr<const MapTile> load(const map::TileEntry& entry);
+  void evictOverBudget();  // with mutex_ held
+
+  std::filesystem::path folder_;
+  TileStoreConfig config_;
+  map::MapManifest manifest_;
+  MapTileGeometry geometry_;
+
+  mutable std::mutex mutex_;
+  std::map<map::TileId, Entry> loaded_;
+  std::list<map::TileId> lru_;
+  TileStoreStats stats_;
+};
+
+}  // namespace rivermap::map_store

@@ -1,0 +1,319 @@
+#include "server/service/shore_server.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+#include "rivermap/relocalization.h"
+#include "rivermap/tiles.h"
+#include "server/service/tile_transfer.hpp"
+#include "shared/core/input_error.hpp"
+#include "shared/dds/message_conversions.hpp"
+#include "shared/dds/scan_codec.hpp"
+#include "shared/geo/projection_json.hpp"
+#include "shared/io/atomic_file.hpp"
+#include "shared/map/sha256.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace rivermap::service {
+
+namespace {
+
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double utcSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+int toCorrectionStatus(relocalization::RelocalizationStatus status) {
+  switch (status) {
+    case relocalization::RelocalizationStatus::kOk: return rivermap_msg_CORRECTION_OK;
+    case relocalization::RelocalizationStatus::kDegenerate: return rivermap_msg_CORRECTION_DEGENERATE;
+    case relocalization::RelocalizationStatus::kNoMap: return rivermap_msg_CORRECTION_NO_MAP;
+    case relocalization::RelocalizationStatus::kFailed: return rivermap_msg_CORRECTION_FAILED;
+  }
+  return rivermap_msg_CORRECTION_FAILED;
+}
+
+constexpr int kMaxTakes = 16;
+
+}  // namespace
+
+ShoreServer::ShoreServer(ShoreServerConfig config)
+    : config_(std::move(config)),
+      store_(config_.map_folder, config_.tiles),
+      source_(store_),
+      participant_(config_.domain_id, config_.dds_profile_xml) {
+  upload_reader_ = participant_.createReader(dds::Topic::kScanUpload);
+  tile_request_reader_ = participant_.createReader(dds::Topic::kTileRequest);
+  correction_writer_ = participant_.createWriter(dds::Topic::kCorrection);
+  catalog_writer_ = participant_.createWriter(dds::Topic::kTileCatalog);
+  chunk_writer_ = participant_.createWriter(dds::Topic::kTileChunk);
+  server_status_writer_ = participant_.createWriter(dds::Topic::kServerStatus);
+  fleet_writer_ = participant_.createWriter(dds::Topic::kFleetStatus);
+
+  waitset_ = dds_create_waitset(participant_.handle());
+  dds_waitset_attach(waitset_, dds_create_readcondition(upload_reader_, DDS_ANY_STATE), 0);
+  dds_waitset_attach(waitset_, dds_create_readcondition(tile_request_reader_, DDS_ANY_STATE), 1);
+
+  const std::size_t workers = std::max<std::size_t>(1, config_.workers);
+  for (std::size_t i = 0; i < workers; ++i)
+    relocalizers_.push_back(std::make_unique<relocalization::Relocalizer>(source_, config_.relocalizer));
+  queue_ = std::make_unique<WorkQueue<Job>>(workers, config_.queue_capacity,
+                                            [this](Job& job, std::size_t worker) { relocalize(job, worker); });
+  started_s_ = steadySeconds();
+  publishCatalog();
+}
+
+ShoreServer::~ShoreServer() { queue_->stop(); }
+
+ShoreServerCounters ShoreServer::counters() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_;
+}
+
+void ShoreServer::publishCatalog() {
+  const auto& manifest = store_.manifest();
+  std::vector<rivermap_msg_CatalogTile> tiles(manifest.tiles.size());
+  for (std::size_t i = 0; i < tiles.size(); ++i) {
+    const auto& entry = manifest.tiles[i];
+    auto& tile = tiles[i];
+    tile.tile.ix = entry.id.ix;
+    tile.tile.iy = entry.id.iy;
+    tile.tile.version = static_cast<std::uint32_t>(entry.version);
+    tile.point_count = static_cast<std::uint32_t>(entry.points);
+    tile.pcd_bytes = static_cast<std::uint32_t>(std::filesystem::file_size(config_.map_folder / entry.pcd));
+    tile.bt_bytes = static_cast<std::uint32_t>(std::filesystem::file_size(config_.map_folder / entry.bt));
+    dds::copyBounded(tile.pcd_sha256, entry.pcd_sha256);
+    dds::copyBounded(tile.bt_sha256, entry.bt_sha256);
+  }
+  rivermap_msg_TileCatalog catalog{};
+  dds::copyBounded(catalog.map_id, config_.map_id);
+  catalog.map_version = static_cast<std::uint32_t>(manifest.map_version);
+  const std::string projection = geo::toJson(manifest.projection).dump();
+  dds::copyBounded(catalog.projection, projection);
+  catalog.tile_size_m = manifest.tile_size_m;
+  catalog.tiles._buffer = tiles.data();
+  catalog.tiles._length = catalog.tiles._maximum = static_cast<std::uint32_t>(tiles.size());
+  const dds_return_t rc = dds_write(catalog_writer_, &catalog);
+  if (rc != DDS_RETCODE_OK) std::fprintf(stderr, "rivermap-server: catalog not published: %s\n", dds::ddsError(rc).c_str());
+}
+
+void ShoreServer::reject(const char* boat_id, std::uint32_t request_id, const rivermap_msg_Stamp& stamp, int status,
+                         const std::string& reason) {
+  rivermap_msg_Correction correction{};
+  dds::copyBounded(correction.boat_id, std::string(boat_id, strnlen(boat_id, sizeof(correction.boat_id) - 1)));
+  correction.request_id = request_id;
+  correction.status = static_cast<rivermap_msg_CorrectionStatus>(status);
+  dds::copyBounded(correction.reason, reason);
+  correction.scan_stamp = stamp;
+  correction.pose.pose.orientation_xyzw[3] = 1.0;
+  correction.map_version = static_cast<std::uint32_t>(store_.manifest().map_version);
+  dds_write(correction_writer_, &correction);
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++counters_.rejected;
+  if (status == rivermap_msg_CORRECTION_BUSY) ++counters_.busy;
+  const auto record = boats_.find(correction.boat_id);
+  if (record != boats_.end()) {
+    ++record->second.entry.rejected;
+    record->second.entry.last_status = static_cast<std::uint32_t>(status);
+  }
+}
+
+void ShoreServer::takeUploads(double now_s) {
+  void* samples[kMaxTakes] = {nullptr};
+  dds_sample_info_t infos[kMaxTakes];
+  for (;;) {
+    const int n = dds_take(upload_reader_, samples, infos, kMaxTakes, kMaxTakes);
+    if (n <= 0) return;
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto& upload = *static_cast<const rivermap_msg_ScanUpload*>(samples[i]);
+      const std::string problem = dds::validateUpload(upload);
+      if (!problem.empty()) {
+        reject(upload.boat_id, upload.request_id, upload.scan_stamp, rivermap_msg_CORRECTION_REJECTED,
+               "malformed upload: " + problem);
+        continue;
+      }
+      const std::string boat(upload.boat_id);
+      if (!config_.boats.empty() && config_.boats.count(boat) == 0) {
+        reject(upload.boat_id, upload.request_id, upload.scan_stamp, rivermap_msg_CORRECTION_REJECTED,
+               "unknown boat '" + boat + "' (not in the server's fleet list)");
+        continue;
+      }
+      Job job;
+      job.boat_id = boat;
+      job.request_id = upload.request_id;
+      job.scan_stamp = upload.scan_stamp;
+      job.arrival_s = now_s;
+      dds::decodeScan(upload, job.request.scan_sensor);
+      job.request.T_map_sensor_prior = dds::toIsometry(upload.prior.pose);
+      job.request.prior_covariance = dds::toCovariance(upload.prior);
+      job.request.stamp_s = dds::toSeconds(upload.scan_stamp);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        auto& record = boats_[boat];
+        dds::copyBounded(record.entry.boat_id, boat);
+        record.entry.last_request = upload.scan_stamp;
+        ++record.entry.requests;
+      }
+      if (!queue_->push(std::move(job)))
+        reject(upload.boat_id, upload.request_id, upload.scan_stamp, rivermap_msg_CORRECTION_BUSY,
+               "server busy: " + std::to_string(config_.queue_capacity) + " requests queued");
+    }
+    dds_return_loan(upload_reader_, samples, n);
+  }
+}
+
+void ShoreServer::relocalize(Job& job, std::size_t worker) {
+  relocalization::RelocalizationResult result;
+  try {
+    result = relocalizers_[worker]->relocalize(job.request);
+  } catch (const std::exception& error) {  // a corrupt tile: answer, and keep serving the rest of the map
+    result.status = relocalization::RelocalizationStatus::kFailed;
+    result.reason = std::string("map error: ") + error.what();
+  }
+  rivermap_msg_Correction correction{};
+  dds::copyBounded(correction.boat_id, job.boat_id);
+  correction.request_id = job.request_id;
+  correction.status = static_cast<rivermap_msg_CorrectionStatus>(toCorrectionStatus(result.status));
+  dds::copyBounded(correction.reason, result.reason);
+  correction.scan_stamp = job.scan_stamp;
+  dds::toMessage(result.T_map_sensor, result.covariance, correction.pose);
+  correction.fitness_m = result.fitness_m;
+  correction.inlier_ratio = result.inlier_ratio;
+  for (int a = 0; a < 6; ++a) correction.degenerate_axes[a] = result.degenerate[a];
+  correction.map_version = static_cast<std::uint32_t>(store_.manifest().map_version);
+  const double done_s = steadySeconds();
+  correction.processing_ms = 1e3 * (done_s - job.arrival_s);
+  dds_write(correction_writer_, &correction);
+  latency_.add(done_s, correction.processing_ms);
+
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++counters_.answered;
+  if (result.status == relocalization::RelocalizationStatus::kOk) ++counters_.ok;
+  auto& entry = boats_[job.boat_id].entry;
+  if (result.status == relocalization::RelocalizationStatus::kOk) {
+    ++entry.corrections_ok;
+  } else {
+    ++entry.corrections_not_ok;
+  }
+  entry.last_status = static_cast<std::uint32_t>(correction.status);
+  entry.last_processing_ms = correction.processing_ms;
+  entry.last_position_m[0] = result.T_map_sensor.translation().x();
+  entry.last_position_m[1] = result.T_map_sensor.translation().y();
+}
+
+void ShoreServer::takeTileRequests() {
+  void* samples[kMaxTakes] = {nullptr};
+  dds_sample_info_t infos[kMaxTakes];
+  const auto& manifest = store_.manifest();
+  std::vector<std::uint8_t> chunk;
+  for (;;) {
+    const int n = dds_take(tile_request_reader_, samples, infos, kMaxTakes, kMaxTakes);
+    if (n <= 0) return;
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto& request = *static_cast<const rivermap_msg_TileRequest*>(samples[i]);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++counters_.tile_requests;
+      }
+      std::map<map::TileId, long long> held;
+      for (std::uint32_t h = 0; h < request.held._length; ++h) {
+        const auto& v = request.held._buffer[h];
+        held[{v.ix, v.iy}] = v.version;
+      }
+      const double radius = std::isfinite(request.radius_m) ? std::clamp(request.radius_m, 0.0, 5000.0) : 0.0;
+      const Eigen::Vector2d centre(request.center_m[0], request.center_m[1]);
+      const auto files = centre.allFinite() ? planTileTransfer(manifest, centre, radius, held) : std::vector<TileFileToSend>{};
+      rivermap_msg_TileChunk message{};
+      dds::copyBounded(message.boat_id, std::string(request.boat_id, strnlen(request.boat_id, sizeof(request.boat_id))));
+      message.request_id = request.request_id;
+      if (files.empty()) {  // "you are up to date"
+        dds_write(chunk_writer_, &message);
+        continue;
+      }
+      for (const auto& file : files) {
+        std::string bytes;
+        try {
+          bytes = io::readFile(config_.map_folder / file.relative_path);
+        } catch (const std::exception& error) {
+          std::fprintf(stderr, "rivermap-server: tile not sent: %s\n", error.what());
+          continue;
+        }
+        if (map::sha256Hex(bytes) != file.sha256) {
+          std::fprintf(stderr, "rivermap-server: tile not sent: %s: checksum mismatch with map.json\n",
+                       file.relative_path.c_str());
+          continue;
+        }
+        message.tile.ix = file.tile.ix;
+        message.tile.iy = file.tile.iy;
+        message.tile.version = static_cast<std::uint32_t>(file.version);
+        message.file = file.kind == TileFileKind::kPcd ? rivermap_msg_TILE_PCD : rivermap_msg_TILE_OCTOMAP;
+        message.total_bytes = static_cast<std::uint32_t>(bytes.size());
+        dds::copyBounded(message.sha256, file.sha256);
+        const std::size_t count = chunkCount(bytes.size(), rivermap_msg_kMaxChunkBytes);
+        message.chunk_count = static_cast<std::uint32_t>(count);
+        for (std::size_t c = 0; c < count; ++c) {
+          const std::size_t begin = c * rivermap_msg_kMaxChunkBytes;
+          const std::size_t length = std::min<std::size_t>(rivermap_msg_kMaxChunkBytes, bytes.size() - begin);
+          message.chunk_index = static_cast<std::uint32_t>(c);
+          message.data._buffer = reinterpret_cast<std::uint8_t*>(bytes.data() + begin);
+          message.data._length = message.data._maximum = static_cast<std::uint32_t>(length);
+          dds_write(chunk_writer_, &message);
+          std::lock_guard<std::mutex> lock(mutex_);
+          ++counters_.chunks_sent;
+        }
+        message.data._buffer = nullptr;
+        message.data._length = message.data._maximum = 0;
+      }
+    }
+    dds_return_loan(tile_request_reader_, samples, n);
+  }
+}
+
+void ShoreServer::publishStatus(double now_s) {
+  const auto stats = store_.stats();
+  rivermap_msg_ServerStatus status{};
+  dds::copyBounded(status.server_id, config_.server_id);
+  status.stamp = dds::toStamp(utcSeconds());
+  status.uptime_s = now_s - started_s_;
+  status.map_version = static_cast<std::uint32_t>(store_.manifest().map_version);
+  status.tiles_total = static_cast<std::uint32_t>(stats.tiles_in_map);
+  status.tiles_loaded = static_cast<std::uint32_t>(stats.tiles_loaded);
+  status.tile_memory_bytes = stats.memory_bytes;
+  status.workers = static_cast<std::uint32_t>(queue_->workers());
+  status.queue_depth = static_cast<std::uint32_t>(queue_->depth());
+  status.latency_p50_ms = latency_.quantile(0.5);
+  status.latency_p99_ms = latency_.quantile(0.99);
+  std::vector<rivermap_msg_FleetEntry> fleet;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status.requests_answered = counters_.answered;
+    status.requests_rejected = counters_.rejected;
+    status.boats_seen = static_cast<std::uint32_t>(boats_.size());
+    for (const auto& [name, record] : boats_) fleet.push_back(record.entry);
+  }
+  dds_write(server_status_writer_, &status);
+  for (const auto& entry : fleet) dds_write(fleet_writer_, &entry);
+}
+
+void ShoreServer::run(const std::atomic<bool>& stop) {
+  double next_status_s = 0.0;
+  while (!stop.load()) {
+    dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(100));
+    const double now_s = steadySeconds();
+    takeUploads(now_s);
+    takeTileRequests();
+    if (now_s >= next_status_s) {
+      publishStatus(now_s);
+      next_status_s = now_s + config_.status_period_s;
+    }
+  }
+  queue_->stop();
+}
+
+}  // namespace rivermap::service

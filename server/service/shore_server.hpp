@@ -1,0 +1,89 @@
+#pragma once
+// The shore server (docs/service.md): holds one map folder, answers relocalization requests of the whole
+// fleet with a worker pool, serves tiles differentially, and publishes the tile catalog, the fleet's status
+// and its own health over DDS. run() returns when `stop` becomes true (SIGTERM in rivermap-server).
+#include <atomic>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "server/map_store/tile_store.hpp"
+#include "server/relocalization/relocalizer.hpp"
+#include "server/service/latency_window.hpp"
+#include "server/service/store_tile_source.hpp"
+#include "server/service/work_queue.hpp"
+#include "rivermap/status.h"
+#include "shared/dds/participant.hpp"
+
+namespace rivermap::service {
+
+struct ShoreServerConfig {
+  std::filesystem::path map_folder;
+  std::string map_id = "rivermap";
+  dds_domainid_t domain_id = 0;
+  std::string dds_profile_xml;   ///< a Cyclone configuration (deploy/dds/*.xml, expanded); empty: defaults
+  std::string server_id = "rivermap-server";
+  std::size_t workers = 2;       ///< relocalization threads (one per core)
+  std::size_t queue_capacity = 32;
+  std::set<std::string> boats;   ///< boats served; empty: any boat
+  double status_period_s = 1.0;
+  map_store::TileStoreConfig tiles;
+  relocalization::RelocalizerConfig relocalizer;
+};
+
+struct ShoreServerCounters {
+  std::uint64_t answered = 0, ok = 0, rejected = 0, busy = 0, tile_requests = 0, chunks_sent = 0;
+};
+
+class ShoreServer {
+ public:
+  /// Opens the map (InputError naming the file or field) and the DDS entities (std::runtime_error).
+  explicit ShoreServer(ShoreServerConfig config);
+  ~ShoreServer();
+
+  void run(const std::atomic<bool>& stop);
+  ShoreServerCounters counters() const;
+  const map::MapManifest& manifest() const { return store_.manifest(); }
+
+ private:
+  struct Job {
+    std::string boat_id;
+    std::uint32_t request_id = 0;
+    rivermap_msg_Stamp scan_stamp{};
+    double arrival_s = 0.0;  ///< steady clock
+    relocalization::RelocalizationRequest request;
+  };
+  struct BoatRecord {
+    rivermap_msg_FleetEntry entry{};
+  };
+  void publishCatalog();
+  void publishStatus(double now_s);
+  void takeUploads(double now_s);
+  void takeTileRequests();
+  void relocalize(Job& job, std::size_t worker);
+  void reject(const char* boat_id, std::uint32_t request_id, const rivermap_msg_Stamp& stamp, int status,
+              const std::string& reason);
+
+  ShoreServerConfig config_;
+  map_store::TileStore store_;
+  StoreTileSource source_;
+  dds::Participant participant_;
+  dds_entity_t upload_reader_ = 0, tile_request_reader_ = 0;
+  dds_entity_t correction_writer_ = 0, catalog_writer_ = 0, chunk_writer_ = 0, server_status_writer_ = 0,
+               fleet_writer_ = 0;
+  dds_entity_t waitset_ = 0;
+  std::vector<std::unique_ptr<relocalization::Relocalizer>> relocalizers_;  ///< one per worker
+  LatencyWindow latency_;
+  double started_s_ = 0.0;
+
+  mutable std::mutex mutex_;  // counters_ and boats_
+  ShoreServerCounters counters_;
+  std::map<std::string, BoatRecord> boats_;
+  std::unique_ptr<WorkQueue<Job>> queue_;  // last: its workers stop first
+};
+
+}  // namespace rivermap::service

@@ -1,0 +1,219 @@
+// rivermap-server as a separate process, over real DDS on loopback (deploy/dds/loopback.xml with a
+// discovery tag of this test's own): malformed, unknown-boat and oversized uploads are answered REJECTED
+// with the reason (or refused by the writer) and the server goes on answering; a boat fetches only the
+// tiles it lacks, and after a map rebuild only the changed one; SIGTERM stops the server cleanly.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <thread>
+
+#include "client/link/shore_link.hpp"
+#include "client/link/tile_cache.hpp"
+#include "shared/core/child_process.hpp"
+#include "shared/dds/dds_profile.hpp"
+#include "shared/dds/message_conversions.hpp"
+#include "shared/dds/participant.hpp"
+#include "tests/support/synthetic_map.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace rivermap::service {
+namespace {
+
+using namespace std::chrono_literals;
+
+const std::string kServer = std::string(RIVERMAP_BIN_DIR) + "/rivermap-server";
+const std::string kProfile = std::string(RIVERMAP_SOURCE_DIR) + "/deploy/dds/loopback.xml";
+
+class ServiceFixture : public test::TempDirTest {
+ protected:
+  void SetUp() override {
+    test::TempDirTest::SetUp();
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    tag_ = std::string("rivermap-service-") + info->name() + "-" + std::to_string(::getpid());
+    ::setenv("RIVERMAP_DDS_TAG", tag_.c_str(), 1);
+  }
+  std::unique_ptr<ChildProcess> startServer(const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv{kServer, path("map").string(), "--dds-profile", kProfile, "--workers", "1"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return std::make_unique<ChildProcess>(argv, std::vector<std::pair<std::string, std::string>>{{"RIVERMAP_DDS_TAG", tag_}},
+                                                path("server.log").string());
+  }
+  link::ShoreLinkConfig boat(const std::string& id) const {
+    link::ShoreLinkConfig config;
+    config.boat_id = id;
+    config.dds_profile_xml = dds::loadProfile(kProfile);
+    return config;
+  }
+  static bool waitForServer(link::ShoreLink& link, std::chrono::seconds timeout = 20s) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      const double age = link.secondsSinceServerStatus();
+      if (age >= 0.0 && age < 1.5) return true;
+      std::this_thread::sleep_for(50ms);
+    }
+    return false;
+  }
+  std::string tag_;
+};
+
+using service_server = ServiceFixture;  // suites are named service_*
+
+std::vector<Eigen::Vector3d> wallScan() {
+  std::vector<Eigen::Vector3d> points;
+  for (double s = -20.0; s < 20.0; s += 0.2)
+    for (double z = -0.3; z < 0.6; z += 0.2) points.emplace_back(s, 8.0, z);
+  return points;
+}
+
+TEST_F(service_server, MalformedUnknownAndOversizedUploadsAreRejectedAndServingGoesOn) {
+  test::writeSyntheticMap(path("map"));
+  auto server = startServer({"--boats", "boat-1,boat-2"});
+  link::ShoreLink link(boat("boat-1"));
+  ASSERT_TRUE(waitForServer(link)) << "no server status within 20 s";
+
+  // A raw writer, as a buggy or hostile client would have.
+  dds::Participant raw(0, dds::loadProfile(kProfile));
+  const dds_entity_t writer = raw.createWriter(dds::Topic::kScanUpload);
+  const dds_entity_t reader = raw.createReader(dds::Topic::kCorrection);
+  std::this_thread::sleep_for(1s);  // discovery of the new endpoints
+  std::vector<int16_t> values(30, 200);
+  auto upload = [&](const char* boat_id, std::uint32_t request_id) {
+    rivermap_msg_ScanUpload u{};
+    dds::copyBounded(u.boat_id, boat_id);
+    u.request_id = request_id;
+    u.scale_m = 0.005f;
+    u.xyz_q._buffer = values.data();
+    u.xyz_q._length = u.xyz_q._maximum = static_cast<uint32_t>(values.size());
+    Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
+    prior.translation() << 25.0, 25.0, 1.8;
+    dds::toMessage(prior, dds::Matrix6d::Identity() * 0.01, u.prior);
+    return u;
+  };
+  auto bad_length = upload("boat-1", 101);
+  bad_length.xyz_q._length = 31;
+  ASSERT_EQ(dds_write(writer, &bad_length), DDS_RETCODE_OK);
+  auto bad_prior = upload("boat-2", 102);
+  bad_prior.prior.pose.position_m[1] = NAN;
+  ASSERT_EQ(dds_write(writer, &bad_prior), DDS_RETCODE_OK);
+  auto stranger = upload("boat-9", 103);
+  ASSERT_EQ(dds_write(writer, &stranger), DDS_RETCODE_OK);
+  std::vector<int16_t> too_many(3 * (rivermap_msg_kMaxScanPoints + 1), 1);
+  auto oversized = upload("boat-1", 104);
+  oversized.xyz_q._buffer = too_many.data();
+  oversized.xyz_q._length = oversized.xyz_q._maximum = static_cast<uint32_t>(too_many.size());
+  EXPECT_NE(dds_write(writer, &oversized), DDS_RETCODE_OK);  // never leaves the boat
+
+  std::map<std::uint32_t, std::pair<int, std::string>> answers;
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (answers.size() < 3 && std::chrono::steady_clock::now() < until) {
+    void* samples[8] = {nullptr};
+    dds_sample_info_t infos[8];
+    const int n = dds_take(reader, samples, infos, 8, 8);
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto& c = *static_cast<const rivermap_msg_Correction*>(samples[i]);
+      answers[c.request_id] = {c.status, c.reason};
+    }
+    if (n > 0) dds_return_loan(reader, samples, n);
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_EQ(answers.count(101), 1u);
+  EXPECT_EQ(answers[101].first, rivermap_msg_CORRECTION_REJECTED);
+  EXPECT_CONTAINS(answers[101].second, "xyz_q");
+  ASSERT_EQ(answers.count(102), 1u);
+  EXPECT_EQ(answers[102].first, rivermap_msg_CORRECTION_REJECTED);
+  EXPECT_CONTAINS(answers[102].second, "prior.pose.position_m");
+  ASSERT_EQ(answers.count(103), 1u);
+  EXPECT_EQ(answers[103].first, rivermap_msg_CORRECTION_REJECTED);
+  EXPECT_CONTAINS(answers[103].second, "unknown boat");
+  EXPECT_EQ(answers.count(104), 0u);
+
+  // The server still answers a well-formed upload of a known boat (with a relocalization verdict).
+  ASSERT_TRUE(link.upload(7, 1000.0, Eigen::Isometry3d(Eigen::Translation3d(25.0, 25.0, 1.8)),
+                          dds::Matrix6d::Identity() * 0.01, wallScan()));
+  std::vector<link::ReceivedCorrection> got;  // boat-1 also hears the rejection of its malformed 101
+  const auto until2 = std::chrono::steady_clock::now() + 20s;
+  while (got.empty() && std::chrono::steady_clock::now() < until2) {
+    for (auto& c : link.takeCorrections())
+      if (c.request_id == 7) got.push_back(c);
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].request_id, 7u);
+  EXPECT_NE(got[0].status, rivermap_msg_CORRECTION_REJECTED);
+  EXPECT_DOUBLE_EQ(got[0].scan_stamp_s, 1000.0);
+  EXPECT_TRUE(server->running());
+
+  server->signal(SIGTERM);
+  EXPECT_EQ(server->wait(10s), 0) << "rivermap-server did not stop cleanly on SIGTERM";
+  EXPECT_CONTAINS(io::readFile(path("server.log")), "stopped: 1 answered");
+}
+
+// Drains chunks into the cache until `tiles` complete tile versions or an up-to-date reply arrived.
+void receive(link::ShoreLink& link, link::TileCache& cache, std::size_t tiles, std::size_t up_to_date_replies) {
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (std::chrono::steady_clock::now() < until) {
+    link.takeChunks([&](const rivermap_msg_TileChunk& chunk) { cache.accept(chunk); });
+    if (cache.stats().tiles_received >= tiles && cache.stats().up_to_date_replies >= up_to_date_replies) return;
+    std::this_thread::sleep_for(20ms);
+  }
+}
+
+TEST_F(service_server, ABoatFetchesOnlyTheTilesItLacksAndAfterARebuildOnlyTheChangedOne) {
+  test::writeSyntheticMap(path("map"));
+  auto server = startServer();
+  link::ShoreLink link(boat("boat-1"));
+  ASSERT_TRUE(waitForServer(link));
+  std::this_thread::sleep_for(500ms);
+  link::TileCache cache(path("boat_tiles"));
+
+  // First request: the boat holds two of the six tiles already (as if from an earlier trip).
+  std::map<map::TileId, std::uint32_t> held{{{0, 0}, 1}, {{1, 0}, 1}};
+  ASSERT_TRUE(link.requestTiles(1, {75.0, 50.0}, 200.0, held));
+  receive(link, cache, 4, 0);
+  EXPECT_EQ(cache.stats().tiles_received, 4u);
+  EXPECT_EQ(cache.held().count({0, 0}), 0u);  // not sent
+  EXPECT_EQ(cache.held().count({2, 1}), 1u);
+  EXPECT_EQ(cache.stats().rejected_files, 0u);
+
+  // Everything held: an up-to-date reply, no chunks.
+  held = cache.held();
+  held[{0, 0}] = 1;
+  held[{1, 0}] = 1;
+  const std::size_t chunks_before = cache.stats().chunks_received;
+  ASSERT_TRUE(link.requestTiles(2, {75.0, 50.0}, 200.0, held));
+  receive(link, cache, 0, 1);
+  EXPECT_EQ(cache.stats().up_to_date_replies, 1u);
+  EXPECT_EQ(cache.stats().chunks_received, chunks_before);
+
+  // The map is rebuilt with tile (2, 1) changed (version 2); the server restarts on it.
+  server->signal(SIGTERM);
+  ASSERT_EQ(server->wait(10s), 0);
+  std::filesystem::remove_all(path("map"));
+  test::writeSyntheticMap(
+      path("map"), 3, 2, [](map::TileId id) { return id == map::TileId{2, 1} ? 1.5 : 0.0; },
+      [](map::TileId id) { return id == map::TileId{2, 1} ? 2 : 1; });
+  server = startServer();
+  ASSERT_TRUE(waitForServer(link));
+  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(link.requestTiles(3, {75.0, 50.0}, 200.0, held));
+  receive(link, cache, 5, 1);
+  EXPECT_EQ(cache.stats().tiles_received, 5u);  // only the changed tile came
+  EXPECT_EQ(cache.held().at({2, 1}), 2u);
+  // And the cache on disk survives a restart of the boat.
+  link::TileCache reopened(path("boat_tiles"));
+  EXPECT_EQ(reopened.held().size(), 4u);
+  EXPECT_EQ(reopened.held().at({2, 1}), 2u);
+}
+
+TEST_F(service_server, AMissingMapFolderIsNamedAndTheServerExitsNonZero) {
+  auto server = startServer();
+  EXPECT_EQ(server->wait(10s), 1);
+  EXPECT_CONTAINS(io::readFile(path("server.log")), "map.json");
+}
+
+}  // namespace
+}  // namespace rivermap::service

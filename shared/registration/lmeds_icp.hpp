@@ -54,6 +54,9 @@ class LmedsIcp {
  public:
   explicit LmedsIcp(const IcpConfig& config) : config_(config) {}
   IcpResult align(const std::vector<Eigen::Vector3d>& source, const PointMap& map, const Eigen::Isometry3d& initial_guess);
+  /// Changes the settings between calls (e.g. a per-request prior) and keeps the buffers.
+  void setConfig(const IcpConfig& config) { config_ = config; }
+  const IcpConfig& config() const { return config_; }
 
  private:
   void addLevelPrior(const Eigen::Isometry3d& T, Eigen::Matrix<double, 6, 6>& H, Eigen::Matrix<double, 6, 1>& b) const;

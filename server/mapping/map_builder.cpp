@@ -164,7 +164,7 @@ BuiltMap buildMap(const std::vector<SurveyPass>& passes, const MapBuildConfig& c
     BuiltTile& tile = tiles[id];
     tile.id = id;
     tile.points.push_back(p);
-    if (progress && (i + 1) % 65536 == 0) progress("transient removal", i + 1, centroids.size());
+    if (progress && (i + 1) % 65536 == 0) progress("map points", i + 1, centroids.size());
   }
   if (tiles.empty())
     throw InputError("the map is empty: no point of " + std::to_string(stats.sweeps_used) + " sweeps (" +

@@ -44,7 +44,7 @@ struct BuiltMap {
   BuildStats stats;
 };
 
-/// (what, done, total): what is a pass name, or "transient removal" / "tiles".
+/// (what, done, total): what is a pass name, "map points" or "tiles".
 using BuildProgress = std::function<void(const std::string& what, std::size_t done, std::size_t total)>;
 
 /// Opens every pass (manifests, frame indices, trajectories; no sweep is read), in time order. Throws InputError

@@ -87,10 +87,10 @@ Matrix6d MapCorrector::covarianceAt(double stamp_s) const {
   odometryAt(stamp_s, unused, distance);
   const double travelled = std::max(0.0, distance - anchor_distance_m_);
   const double sigma_m = config_.anchor_sigma_m + config_.sigma_per_m * travelled;
-  const double sigma_rad = config_.anchor_sigma_rad + config_.sigma_rad_per_m * travelled;
+  const double sigma_yaw = config_.anchor_sigma_rad + config_.sigma_rad_per_m * travelled;
+  const double z = config_.vertical_sigma_m, tilt = config_.tilt_sigma_rad;
   Matrix6d covariance = Matrix6d::Zero();
-  covariance.diagonal() << sigma_m * sigma_m, sigma_m * sigma_m, sigma_m * sigma_m, sigma_rad * sigma_rad,
-      sigma_rad * sigma_rad, sigma_rad * sigma_rad;
+  covariance.diagonal() << sigma_m * sigma_m, sigma_m * sigma_m, z * z, tilt * tilt, tilt * tilt, sigma_yaw * sigma_yaw;
   return covariance;
 }
 
@@ -102,11 +102,33 @@ CorrectionVerdict MapCorrector::apply(double scan_stamp_s, const Eigen::Isometry
   // The disagreement at the scan time, ours minus the server's, in the covariances' convention.
   const Eigen::Isometry3d ours = T_map_odom_ * T_odom_lidar;
   const Eigen::Matrix<double, 6, 1> r = poseDifference(ours, T_map_lidar);
-  const Matrix6d S = covarianceAt(scan_stamp_s) + covariance;
-  const double d2 = r.dot(S.ldlt().solve(r));
+  // Only x, y and yaw: the odom frame is gravity-aligned and its height is the water level's (the level prior
+  // holds both), so a correction's height or tilt, which a band scan barely constrains, must not tilt it:
+  // half a degree of pitch would put the boat 2 m off in height 200 m later.
+  const int axes[3] = {0, 1, 5};
+  const Matrix6d P6 = covarianceAt(scan_stamp_s);
+  Eigen::Matrix3d P, S;
+  Eigen::Vector3d r3;
+  for (int i = 0; i < 3; ++i) {
+    r3[i] = r[axes[i]];
+    for (int j = 0; j < 3; ++j) {
+      P(i, j) = P6(axes[i], axes[j]);
+      S(i, j) = P6(axes[i], axes[j]) + covariance(axes[i], axes[j]);
+    }
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> S_ldlt(S);
+  const double d2 = r3.dot(S_ldlt.solve(r3));
   if (mahalanobis2 != nullptr) *mahalanobis2 = d2;
   if (!(d2 <= config_.gate_chi2)) return CorrectionVerdict::kRefusedDisagrees;
-  T_map_odom_ = orthonormalized(T_map_lidar * T_odom_lidar.inverse());
+  // The update of a Kalman filter: each axis moves towards the server by how much more the server knows
+  // there (along a revetment the boat keeps its own estimate, across it the map's).
+  const Eigen::Vector3d delta = -(P * S_ldlt.solve(r3));
+  // A turn by delta_yaw about the boat's position, then the shift: stays within x, y, yaw.
+  const Eigen::Vector3d at(ours.translation().x(), ours.translation().y(), 0.0);
+  const Eigen::Isometry3d T_delta = Eigen::Translation3d(at + Eigen::Vector3d(delta.x(), delta.y(), 0.0)) *
+                                    Eigen::AngleAxisd(delta.z(), Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(-at);
+  const Eigen::Isometry3d corrected = T_delta * ours;
+  T_map_odom_ = orthonormalized(corrected * T_odom_lidar.inverse());
   anchor_distance_m_ = distance;
   return CorrectionVerdict::kApplied;
 }

@@ -3,8 +3,11 @@
 // T_map_lidar = T_map_odom * T_odom_lidar. A correction says where the LiDAR was at the scan's time, which
 // lies in the past by the upload, queueing and matching delay: T_map_odom is re-solved at that time from the
 // odometry history (delay compensation), so the odometry since then carries over unchanged.
-// A correction that disagrees with the boat's own estimate beyond both covariances is refused: the boat's
-// uncertainty grows with the distance since its last absolute anchor (an RTK FIX or an accepted correction).
+// Corrections act on x, y and yaw only (the odom frame is gravity-aligned and at the water's height). One
+// that disagrees with the boat's own estimate beyond both covariances is refused; one that passes is
+// weighted against the boat's own covariance per axis (a Kalman update). The boat's horizontal
+// and yaw uncertainty grows with the distance since its last anchor (an RTK FIX or an accepted
+// correction); height and tilt are held by the water-level prior.
 #include <Eigen/Geometry>
 #include <deque>
 #include <string>
@@ -17,9 +20,12 @@ struct MapCorrectionConfig {
   double history_s = 120.0;           ///< odometry kept for delay compensation [s]
   double anchor_sigma_m = 0.03;       ///< position sigma right after an anchor [m]
   double sigma_per_m = 0.01;          ///< growth per metre travelled since [m/m]
-  double anchor_sigma_rad = 0.003;    ///< attitude sigma right after an anchor [rad]
+  double anchor_sigma_rad = 0.003;    ///< yaw sigma right after an anchor [rad]
   double sigma_rad_per_m = 0.0002;    ///< growth per metre [rad/m]
-  double gate_chi2 = 22.46;           ///< Mahalanobis gate over 6 DoF (99.9 %)
+  /// Height and tilt do not drift on water: the level prior holds them (heave, squat, +-2 deg of roll).
+  double vertical_sigma_m = 0.05;
+  double tilt_sigma_rad = 0.035;
+  double gate_chi2 = 16.27;           ///< Mahalanobis gate over x, y, yaw (3 DoF, 99.9 %)
 };
 
 enum class CorrectionVerdict { kApplied, kRefusedDisagrees, kRefusedOutOfHistory };
@@ -40,7 +46,7 @@ class MapCorrector {
   Eigen::Isometry3d mapPose(const Eigen::Isometry3d& T_odom_lidar) const { return T_map_odom_ * T_odom_lidar; }
   const Eigen::Isometry3d& T_map_odom() const { return T_map_odom_; }
   /// The boat's own covariance at `stamp_s` over (x, y, z [m], rotation about the map axes [rad]); isotropic
-  /// per block, so it is the same in any frame.
+  /// in x / y, so it is the same for any heading.
   Matrix6d covarianceAt(double stamp_s) const;
 
   /// Applies (or refuses) the server's pose of the LiDAR at `scan_stamp_s`. `mahalanobis2` gets the

@@ -30,8 +30,9 @@ set_tests_properties(odometry_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "gnss-
 # moves the adjusted overall ATE between 0.23 and 1.05 m over five seeds), so the bounds sit above that
 # spread: they catch breakage, not the issue's targets (docs/odometry.md has both). Tighten as it improves.
 set(_tiny "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny")
+# Both passes: the service tests (tests/service) build a map from this survey and sail the navigation pass.
 add_test(NAME odometry_regression_tiny_data
-  COMMAND rivermap-sim --scenario tiny --pass survey -o "${_tiny}")
+  COMMAND rivermap-sim --scenario tiny -o "${_tiny}")
 set_tests_properties(odometry_regression_tiny_data PROPERTIES FIXTURES_SETUP odometry_regression)
 add_test(NAME odometry_regression_tiny_run
   COMMAND rivermap-odometry "${_tiny}/survey" -o "${_tiny}/gnss_slam.tum" --paper "${_tiny}/paper.tum"

@@ -89,7 +89,7 @@ TEST(pipeline_online_localizer, AnOldCorrectionShiftsTheLaterPosesAndAFarOneIsRe
   shifted.translation().y() += 0.3;
   const auto steps = runOnline(corrected, pass, 120, [&](std::size_t done, OnlineLocalizer& l) {
     if (done == 100) {
-      EXPECT_EQ(l.corrector().apply(reference[89].stamp_s, shifted, positioning::Matrix6d::Identity() * 1e-4),
+      EXPECT_EQ(l.corrector().apply(reference[89].stamp_s, shifted, positioning::Matrix6d::Identity() * 1e-12),
                 positioning::CorrectionVerdict::kApplied);
     }
   });

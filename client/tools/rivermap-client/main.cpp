@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
     trajectory.reserve(end - begin);
     rivermap::io::AtomicFile log(log_path);
     log.stream() << "request_id,scan_stamp_s,latency_ms,server_ms,status,verdict,mahalanobis2,fitness_m,inlier_ratio,"
-                    "correction_m,reason\n";
+                    "correction_m,received_s,x_m,y_m,z_m,yaw_deg,reason\n";
     std::map<std::uint32_t, Upload> uploads;
     std::map<std::string, std::size_t> by_status;
     std::vector<double> latencies_ms;
@@ -205,10 +205,13 @@ int main(int argc, char** argv) {
           shift_m = (moved.translation() - step.T_map_lidar.translation()).norm();
           (v == rivermap::positioning::CorrectionVerdict::kApplied ? applied : refused)++;
         }
-        char line[640];
-        std::snprintf(line, sizeof(line), "%u,%.6f,%.2f,%.2f,%s,%s,%.3f,%.4f,%.3f,%.4f,\"%s\"\n", c.request_id,
-                      c.scan_stamp_s, latency_ms, c.processing_ms, statusName(c.status), verdict, d2, c.fitness_m,
-                      c.inlier_ratio, shift_m, c.reason.c_str());
+        char line[768];
+        const Eigen::Vector3d& t = c.T_map_sensor.translation();
+        const double yaw_deg = std::atan2(c.T_map_sensor.linear()(1, 0), c.T_map_sensor.linear()(0, 0)) * 180.0 / M_PI;
+        std::snprintf(line, sizeof(line), "%u,%.6f,%.2f,%.2f,%s,%s,%.3f,%.4f,%.3f,%.4f,%.3f,%.4f,%.4f,%.4f,%.3f,\"%s\"\n",
+                      c.request_id, c.scan_stamp_s, latency_ms, c.processing_ms, statusName(c.status), verdict, d2,
+                      c.fitness_m, c.inlier_ratio, shift_m, steadySeconds() - replay_start_s, t.x(), t.y(), t.z(), yaw_deg,
+                      c.reason.c_str());
         log.stream() << line;
       }
 

@@ -20,7 +20,7 @@ struct MapCorrectionConfig {
   double history_s = 120.0;           ///< odometry kept for delay compensation [s]
   double anchor_sigma_m = 0.03;       ///< position sigma right after an anchor [m]
   double sigma_per_m = 0.01;          ///< growth per metre travelled since [m/m]
-  double anchor_sigma_rad = 0.003;    ///< yaw sigma right after an anchor [rad]
+  double anchor_sigma_rad = 0.01;     ///< yaw sigma right after an anchor [rad] (a FIX pins position, not heading)
   double sigma_rad_per_m = 0.0002;    ///< growth per metre [rad/m]
   /// Height and tilt do not drift on water: the level prior holds them (heave, squat, +-2 deg of roll).
   double vertical_sigma_m = 0.05;

@@ -93,7 +93,7 @@ TEST(positioning_map_correction, CovarianceGrowsWithDistanceAndResetsAtAnAnchor)
   corrector.anchorAt(5.0, pose(5.0, 0.0, 0.0));  // at 1 m/s: 5 m travelled at t = 5 s, 20 m at t = 20 s
   EXPECT_NEAR(std::sqrt(corrector.covarianceAt(5.0)(0, 0)), 0.03, 1e-9);
   EXPECT_NEAR(std::sqrt(corrector.covarianceAt(20.0)(0, 0)), 0.03 + 0.01 * 15.0, 1e-9);
-  EXPECT_NEAR(std::sqrt(corrector.covarianceAt(20.0)(5, 5)), 0.003 + 0.0002 * 15.0, 1e-9);
+  EXPECT_NEAR(std::sqrt(corrector.covarianceAt(20.0)(5, 5)), MapCorrectionConfig{}.anchor_sigma_rad + 0.0002 * 15.0, 1e-9);
   corrector.anchorAt(20.0, pose(20.0, 0.0, 0.0));
   EXPECT_NEAR(std::sqrt(corrector.covarianceAt(20.0)(0, 0)), 0.03, 1e-9);
 }

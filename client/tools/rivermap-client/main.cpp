@@ -196,7 +196,9 @@ int main(int argc, char** argv) {
         ++by_status[statusName(c.status)];
         const char* verdict = "not applied";
         double d2 = 0.0, shift_m = 0.0;
-        if (c.status == rivermap_msg_CORRECTION_OK) {
+        // Degenerate answers still pin the directions the scan sees; their covariance leaves the others to
+        // the boat (the Kalman update of MapCorrector weighs each axis).
+        if (c.status == rivermap_msg_CORRECTION_OK || c.status == rivermap_msg_CORRECTION_DEGENERATE) {
           const Eigen::Isometry3d T_map_odom_before = localizer.corrector().T_map_odom();
           const auto v = localizer.corrector().apply(c.scan_stamp_s, c.T_map_sensor, c.covariance, &d2);
           verdict = rivermap::positioning::toString(v);

@@ -176,23 +176,18 @@ std::size_t TilePointIndex::slotOf(std::uint64_t key) const {
   return slot;
 }
 
-bool TilePointIndex::nearestAmong(const Eigen::Vector3d& query, const std::uint64_t* keys, int key_count, double& best_d2,
-                                  registration::MapNeighbor& neighbor) const {
+bool TilePointIndex::nearestInVoxel(const Eigen::Vector3f& q, std::uint64_t key, float& best_d2,
+                                    registration::MapNeighbor& neighbor) const {
   if (keys_.empty()) return false;
-  const Eigen::Vector3f q = query.cast<float>();
-  float best = static_cast<float>(best_d2);
+  const std::size_t slot = slotOf(key);
+  if (keys_[slot] == kEmptyKey) return false;
   std::int64_t found = -1;
-  for (int k = 0; k < key_count; ++k) {
-    const std::size_t slot = slotOf(keys[k]);
-    if (keys_[slot] == kEmptyKey) continue;
-    const std::uint32_t end = begin_[slot] + count_[slot];
-    for (std::uint32_t i = begin_[slot]; i < end; ++i) {
-      const float d2 = (points_[i] - q).squaredNorm();
-      if (d2 < best) best = d2, found = i;
-    }
+  const std::uint32_t end = begin_[slot] + count_[slot];
+  for (std::uint32_t i = begin_[slot]; i < end; ++i) {
+    const float d2 = (points_[i] - q).squaredNorm();
+    if (d2 < best_d2) best_d2 = d2, found = i;
   }
   if (found < 0) return false;
-  best_d2 = best;
   neighbor.point = points_[static_cast<std::size_t>(found)].cast<double>();
   neighbor.normal = normals_[static_cast<std::size_t>(found)].cast<double>();
   return true;

@@ -13,8 +13,8 @@
 namespace rivermap::map_store {
 
 struct PointIndexConfig {
-  double voxel_size_m = 1.0;       ///< search cell; a query is complete within half of it
-  double point_spacing_m = 0.25;   ///< planar points: one per sub-cell of this size; the others all kept
+  double voxel_size_m = 1.0;       ///< search cell; a query (2x2x2 cells) is complete within half of it
+  double point_spacing_m = 0.10;   ///< planar points: one per sub-cell of this size (the map voxel: all kept)
   double normal_radius_m = 0.5;    ///< neighbourhood of the plane fit
   int min_normal_neighbors = 6;    ///< fewer neighbours: no normal (point-to-point there)
   double max_thickness_m = 0.07;   ///< planar: sigma along the normal at most this (3 cm range noise)...
@@ -29,10 +29,9 @@ class TilePointIndex {
   TilePointIndex() = default;
   TilePointIndex(const std::vector<Eigen::Vector3f>& points_map, const PointIndexConfig& config);
 
-  /// Nearest stored point to `query` among the voxels `keys` (global keys, packVoxelKey) if it is closer than
+  /// Nearest stored point to `query` in the voxel `key` (a global key, packVoxelKey) if it is closer than
   /// sqrt(best_d2); then updates best_d2 and `neighbor` (distance_m is left to the caller) and returns true.
-  bool nearestAmong(const Eigen::Vector3d& query, const std::uint64_t* keys, int key_count, double& best_d2,
-                    registration::MapNeighbor& neighbor) const;
+  bool nearestInVoxel(const Eigen::Vector3f& query, std::uint64_t key, float& best_d2, registration::MapNeighbor& neighbor) const;
 
   std::size_t pointCount() const { return points_.size(); }       ///< stored (after spacing)
   std::size_t planarCount() const { return planar_; }              ///< stored points with a normal

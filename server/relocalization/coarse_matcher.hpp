@@ -16,8 +16,8 @@ namespace rivermap::relocalization {
 
 struct CoarseConfig {
   double max_range_m = 80.0;       ///< farther points are left out (they set the angular step)
-  std::size_t max_points = 800;    ///< 2D points after one-per-cell decimation (uniform subsample beyond)
-  double yaw_step_cells = 1.0;     ///< the yaw step moves the farthest point by this many cells
+  std::size_t max_points = 600;    ///< 2D points after one-per-cell decimation (uniform subsample beyond)
+  double yaw_step_cells = 2.0;     ///< the yaw step moves the farthest point by this many cells
   double min_score = 0.10;         ///< mean likelihood (0..1) below which no leaf is a candidate
   /// Distinct peaks: leaves farther than this from an excluded peak (in x/y, or in yaw) are "elsewhere".
   double distinct_distance_m = 1.0;

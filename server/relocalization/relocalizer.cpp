@@ -62,7 +62,7 @@ const char* toString(RelocalizationStatus status) {
 registration::IcpConfig defaultRelocalizationIcp() {
   registration::IcpConfig icp;
   icp.metric = registration::IcpMetric::kPointToPlane;
-  icp.max_iterations = 15;
+  icp.max_iterations = 8;
   icp.convergence_m = 2e-4;
   icp.min_scale_m = 0.02;  // map points are 0.1 m voxel centroids: a few cm of spread is the floor
   icp.remap_degenerate = false;
@@ -212,6 +212,7 @@ RelocalizationResult Relocalizer::relocalize(const RelocalizationRequest& reques
   tile_list_.clear();
   tiles_.tilesIn(t0 - extent, t0 + extent, tile_list_);
   tile_set_.assign(tile_list_);
+  tile_set_.setSearchRadius(config_.search_radius_m);
   result.tiles = tile_set_.tileCount();
   if (tile_set_.empty())
     return finish(RelocalizationStatus::kNoMap, format("no map tile within %.0f m of the prior (%.1f, %.1f)", extent.maxCoeff(), t0.x(), t0.y()));
@@ -288,6 +289,14 @@ RelocalizationResult Relocalizer::relocalize(const RelocalizationRequest& reques
         result.second_peak_ratio = other.score / peak.score;
         result.second_peak = other.pose;
       }
+      // A peak on the stretch the valley profile has already covered is that profile's business.
+      const Eigen::Vector3d offset = best.T_map_sensor.inverse() * Eigen::Vector3d(other.pose.x(), other.pose.y(), best.T_map_sensor.translation().z());
+      const Eigen::Vector3d weak = weakestDirection(best).head<3>().normalized();
+      const double along = offset.dot(weak), across = (offset - along * weak).head<2>().norm();
+      const double turn = std::abs(std::remainder(other.pose.z() - yawOf(best.T_map_sensor.linear()), 2.0 * M_PI));
+      if (std::abs(along) <= config_.valley.half_steps * config_.valley.step_m && across <= config_.same_solution_m &&
+          turn <= config_.same_solution_rad)
+        continue;
       stage = Clock::now();
       const Eigen::Isometry3d other_guess = guessAt(other.pose);
       Refined alternative = refine(other_guess, pull);

@@ -33,6 +33,7 @@ registration::IcpConfig defaultRelocalizationIcp();
 
 struct RelocalizerConfig {
   ScanSelectionConfig scan;
+  double search_radius_m = 1e9;       ///< nearest-point search radius (the LMedS scale wants the far pairs too)
   std::size_t min_band_points = 50;   ///< fewer in the band: failed (the prior's height is probably wrong)
 
   // When and where to search.
@@ -46,7 +47,7 @@ struct RelocalizerConfig {
   /// judged afterwards from the information.
   registration::IcpConfig icp = defaultRelocalizationIcp();
   double wide_min_scale_m = 0.15;
-  int wide_iterations = 8;
+  int wide_iterations = 5;
   double residual_sigma_m = 0.03;  ///< scales the prior's information into the ICP's (unweighted) equations
   double hold_sigma_m = 0.5;       ///< after a coarse search: a weak pull of x, y towards its peak...
   double hold_sigma_rad = 0.035;   ///< ...and of yaw (2 deg)

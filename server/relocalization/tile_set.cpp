@@ -10,6 +10,8 @@ namespace rivermap::relocalization {
 
 namespace {
 static_assert((std::int64_t{-5} >> 1) == -3, "arithmetic right shift (floor division by 2^k) is assumed");
+
+std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0)) ? 1 : 0); }
 }  // namespace
 
 void TileSet::clear() {
@@ -27,6 +29,8 @@ void TileSet::assign(const std::vector<std::shared_ptr<const map_store::MapTile>
   const map_store::MapTile& first = *tiles_.front();
   tile_size_m_ = first.geometry().tile_size_m;
   voxel_size_m_ = first.points().voxelSize_m();
+  const double ratio = tile_size_m_ / voxel_size_m_;
+  voxels_per_tile_ = std::abs(ratio - std::round(ratio)) < 1e-9 && ratio >= 1.0 ? static_cast<std::int64_t>(std::round(ratio)) : 0;
   std::int64_t x0 = std::numeric_limits<std::int64_t>::max(), y0 = x0, x1 = std::numeric_limits<std::int64_t>::min(), y1 = x1;
   const map_store::TileLikelihoodGrid* grid = nullptr;
   for (const auto& tile : tiles_) {
@@ -57,32 +61,61 @@ void TileSet::assign(const std::vector<std::shared_ptr<const map_store::MapTile>
 
 bool TileSet::nearest(const Eigen::Vector3d& query, registration::MapNeighbor& neighbor) const {
   if (tiles_.empty()) return false;
-  // The 2x2x2 voxels nearest the query (as LocalMap): complete within half a voxel.
+  // The 2x2x2 voxels nearest the query (as LocalMap: complete within half a voxel, the nearest point of the
+  // eight beyond), those of them within the search radius, visited nearest first; the search stops at the
+  // first voxel whose box is farther than the best point found.
   const double inverse = 1.0 / voxel_size_m_;
+  const double radius2 = search_radius_m_ * search_radius_m_;
   std::int64_t lo[3];
+  double to_upper[3], to_lower[3];  // per axis: distance from the query to voxel lo + 1 and to voxel lo
   for (int a = 0; a < 3; ++a) {
     const double u = query(a) * inverse;
-    const auto cell = static_cast<std::int64_t>(std::floor(u));
+    auto cell = static_cast<std::int64_t>(u);
+    cell -= static_cast<double>(cell) > u ? 1 : 0;  // floor
     lo[a] = u - static_cast<double>(cell) < 0.5 ? cell - 1 : cell;
+    const double middle = static_cast<double>(lo[a] + 1) * voxel_size_m_;  // the face between the two voxels
+    to_upper[a] = query(a) >= middle ? 0.0 : middle - query(a);
+    to_lower[a] = query(a) >= middle ? query(a) - middle : 0.0;
   }
-  std::uint64_t keys[8];
+  struct Candidate {
+    float d2;
+    std::int64_t x, y, z;
+  } candidates[8];
   int n = 0;
   for (int dx = 0; dx <= 1; ++dx)
     for (int dy = 0; dy <= 1; ++dy)
-      for (int dz = 0; dz <= 1; ++dz) keys[n++] = map_store::packVoxelKey(lo[0] + dx, lo[1] + dy, lo[2] + dz);
-  // Every tile whose square meets the voxels' footprint holds some of their points.
-  const double x_lo = static_cast<double>(lo[0]) * voxel_size_m_, x_hi = static_cast<double>(lo[0] + 2) * voxel_size_m_;
-  const double y_lo = static_cast<double>(lo[1]) * voxel_size_m_, y_hi = static_cast<double>(lo[1] + 2) * voxel_size_m_;
-  const auto tx0 = static_cast<std::int64_t>(std::floor(x_lo / tile_size_m_));
-  const auto tx1 = static_cast<std::int64_t>(std::floor(std::nextafter(x_hi, x_lo) / tile_size_m_));
-  const auto ty0 = static_cast<std::int64_t>(std::floor(y_lo / tile_size_m_));
-  const auto ty1 = static_cast<std::int64_t>(std::floor(std::nextafter(y_hi, y_lo) / tile_size_m_));
-  double best_d2 = std::numeric_limits<double>::infinity();
+      for (int dz = 0; dz <= 1; ++dz) {
+        const double gx = dx ? to_upper[0] : to_lower[0], gy = dy ? to_upper[1] : to_lower[1], gz = dz ? to_upper[2] : to_lower[2];
+        const double d2 = gx * gx + gy * gy + gz * gz;
+        if (d2 >= radius2) continue;
+        const Candidate c{static_cast<float>(d2), lo[0] + dx, lo[1] + dy, lo[2] + dz};
+        int i = n++;
+        for (; i > 0 && candidates[i - 1].d2 > c.d2; --i) candidates[i] = candidates[i - 1];  // insertion sort
+        candidates[i] = c;
+      }
+  const Eigen::Vector3f q = query.cast<float>();
+  float best_d2 = static_cast<float>(radius2);
   bool found = false;
-  for (std::int64_t ty = ty0; ty <= ty1; ++ty)
-    for (std::int64_t tx = tx0; tx <= tx1; ++tx)
-      if (const auto* tile = tileAt(tx, ty)) found = tile->points().nearestAmong(query, keys, 8, best_d2, neighbor) || found;
-  if (found) neighbor.distance_m = std::sqrt(best_d2);
+  for (int k = 0; k < n; ++k) {
+    const Candidate& c = candidates[k];
+    if (c.d2 >= best_d2) break;  // this voxel and every later one lie farther than the best point
+    const std::uint64_t key = map_store::packVoxelKey(c.x, c.y, c.z);
+    if (voxels_per_tile_ > 0) {  // voxels nest in tiles: one tile per voxel
+      if (const auto* tile = tileAt(floorDiv(c.x, voxels_per_tile_), floorDiv(c.y, voxels_per_tile_)))
+        found = tile->points().nearestInVoxel(q, key, best_d2, neighbor) || found;
+      continue;
+    }
+    // Otherwise every tile whose square meets the voxel holds some of its points.
+    const double x0 = static_cast<double>(c.x) * voxel_size_m_, y0 = static_cast<double>(c.y) * voxel_size_m_;
+    const auto tx0 = static_cast<std::int64_t>(std::floor(x0 / tile_size_m_));
+    const auto tx1 = static_cast<std::int64_t>(std::floor(std::nextafter(x0 + voxel_size_m_, x0) / tile_size_m_));
+    const auto ty0 = static_cast<std::int64_t>(std::floor(y0 / tile_size_m_));
+    const auto ty1 = static_cast<std::int64_t>(std::floor(std::nextafter(y0 + voxel_size_m_, y0) / tile_size_m_));
+    for (std::int64_t ty = ty0; ty <= ty1; ++ty)
+      for (std::int64_t tx = tx0; tx <= tx1; ++tx)
+        if (const auto* tile = tileAt(tx, ty)) found = tile->points().nearestInVoxel(q, key, best_d2, neighbor) || found;
+  }
+  if (found) neighbor.distance_m = std::sqrt(static_cast<double>(best_d2));
   return found;
 }
 

@@ -24,7 +24,10 @@ class TileSet final : public registration::PointMap {
   void assign(const std::vector<std::shared_ptr<const map_store::MapTile>>& tiles);
   void clear();
 
+  /// Nearest map point within the search radius, among the 2x2x2 index voxels nearest the query (complete
+  /// within half a voxel).
   bool nearest(const Eigen::Vector3d& query, registration::MapNeighbor& neighbor) const override;
+  void setSearchRadius(double radius_m) { search_radius_m_ = radius_m; }
   bool empty() const override { return tiles_.empty(); }
   std::size_t tileCount() const { return tiles_.size(); }
 
@@ -48,6 +51,8 @@ class TileSet final : public registration::PointMap {
   std::vector<const map_store::MapTile*> table_;  ///< tiles by (ix, iy) over their bounding range; null: absent
   std::int64_t table_x0_ = 0, table_y0_ = 0, table_nx_ = 0, table_ny_ = 0;
   double tile_size_m_ = 1.0, voxel_size_m_ = 1.0;
+  std::int64_t voxels_per_tile_ = 0;  ///< when the tile size is a whole number of voxels (else 0)
+  double search_radius_m_ = 1e9;      ///< unbounded by default
   int grid_levels_ = 0, grid_k_ = 0, grid_margin_ = 0;
   double grid_resolution_m_ = 0.0;
 };

@@ -17,7 +17,7 @@ namespace rivermap::relocalization {
 
 struct ValleyConfig {
   double step_m = 0.05;
-  int half_steps = 20;           ///< the profile spans +-half_steps * step_m
+  int half_steps = 10;           ///< the profile spans +-half_steps * step_m
   int iterations = 2;            ///< Gauss-Newton iterations of the other axes per step
   double tau_m = 0.10;           ///< robust cost truncation and Gauss-Newton inlier distance
   double evidence_offset_m = 0.10;  ///< the rise is read this far on both sides of the minimum

@@ -2,3 +2,58 @@
 # test process, real DDS on loopback with a discovery tag per test. Suites are named service_*.
 rivermap_gtest(test_service SOURCES service_test.cpp DEPS rivermap::link rivermap::io)
 add_dependencies(test_service rivermap-server)
+
+# The whole loop on tiny, three boats through rivermap-fleet (the navigation pass from its start, the
+# navigation pass from sweep 300, and the survey itself), each scored per section kind. Two maps of the
+# tiny survey:
+#  - from its ground truth: isolates the service (uploads, relocalization, corrections by scan time) from
+#    the error of the offline trajectory the map is built from; at sensor rate with an upload every 5 s
+#    (every 10 s leaves 12-16 cm in tiny's 120 m cover); gated at the issue's 10 cm in the long cover;
+#  - from its least-squares trajectory (tests/odometry's regression run): the product chain, whose long
+#    cover inherits that trajectory's error there (docs/service.md has both); gated above its measured spread.
+# The fleets run one at a time (RUN_SERIAL): each loads both cores, and the restart test counts seconds.
+set(_tiny "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny")
+set(_service "${PROJECT_BINARY_DIR}/tests/service")
+add_test(NAME service_tiny_map_ground_truth
+  COMMAND rivermap-map build --pass "${_tiny}/survey:ground-truth" -o "${_service}/tiny_map_gt" -q)
+set_tests_properties(service_tiny_map_ground_truth PROPERTIES FIXTURES_REQUIRED odometry_regression
+  FIXTURES_SETUP service_tiny_map_gt TIMEOUT 300)
+add_test(NAME service_tiny_map_adjusted
+  COMMAND rivermap-map build --pass "${_tiny}/survey:${_tiny}/adjusted.tum" -o "${_service}/tiny_map" -q)
+set_tests_properties(service_tiny_map_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_run
+  FIXTURES_SETUP service_tiny_map TIMEOUT 300)
+
+set(_boats --boat "boat-1=${_tiny}/navigation" --boat "boat-2=${_tiny}/navigation@300" --boat "boat-3=${_tiny}/survey")
+add_test(NAME service_fleet_three_boats_tiny
+  COMMAND rivermap-fleet --map "${_service}/tiny_map_gt" --out "${_service}/fleet" --rate 1 --every 50 ${_boats})
+set_tests_properties(service_fleet_three_boats_tiny PROPERTIES FIXTURES_REQUIRED service_tiny_map_gt
+  FIXTURES_SETUP service_fleet TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME service_fleet_three_boats_tiny_product_chain
+  COMMAND rivermap-fleet --map "${_service}/tiny_map" --out "${_service}/fleet_chain" ${_boats})
+set_tests_properties(service_fleet_three_boats_tiny_product_chain PROPERTIES FIXTURES_REQUIRED service_tiny_map
+  FIXTURES_SETUP service_fleet_chain TIMEOUT 600 RUN_SERIAL TRUE)
+foreach(boat boat-1 boat-2 boat-3)
+  add_test(NAME service_fleet_${boat}_long_cover
+    COMMAND ${CMAKE_COMMAND} -DREPORT=${_service}/fleet/${boat}.eval.json "-DCHECKS=long_cover:horizontal:0.10"
+            -P "${PROJECT_SOURCE_DIR}/tests/odometry/check_ate.cmake")
+  set_tests_properties(service_fleet_${boat}_long_cover PROPERTIES FIXTURES_REQUIRED service_fleet)
+  add_test(NAME service_fleet_chain_${boat}_long_cover
+    COMMAND ${CMAKE_COMMAND} -DREPORT=${_service}/fleet_chain/${boat}.eval.json "-DCHECKS=long_cover:horizontal:0.35"
+            -P "${PROJECT_SOURCE_DIR}/tests/odometry/check_ate.cmake")
+  set_tests_properties(service_fleet_chain_${boat}_long_cover PROPERTIES FIXTURES_REQUIRED service_fleet_chain)
+endforeach()
+
+# The server is killed (SIGKILL) 8 s into a run and back 4 s later: both boats sail on, are answered
+# before the kill and again after the restart, and nothing is answered while it is down.
+add_test(NAME service_fleet_server_restart
+  COMMAND rivermap-fleet --map "${_service}/tiny_map_gt" --out "${_service}/restart" --rate 2 --every 20
+          --restart-server-after 8 --server-down 4
+          --boat "boat-1=${_tiny}/navigation" --boat "boat-2=${_tiny}/survey")
+set_tests_properties(service_fleet_server_restart PROPERTIES FIXTURES_REQUIRED service_tiny_map_gt
+  FIXTURES_SETUP service_restart TIMEOUT 600 RUN_SERIAL TRUE)
+foreach(boat boat-1 boat-2)
+  add_test(NAME service_fleet_restart_${boat}_corrected_again
+    COMMAND ${CMAKE_COMMAND} -DCSV=${_service}/restart/${boat}.tum.corrections.csv -DBEFORE_S=7 -DDOWN_FROM_S=9.5
+            -DDOWN_TO_S=11.5 -DAFTER_S=14 -P "${CMAKE_CURRENT_SOURCE_DIR}/check_restart.cmake")
+  set_tests_properties(service_fleet_restart_${boat}_corrected_again PROPERTIES FIXTURES_REQUIRED service_restart)
+endforeach()

@@ -3,8 +3,29 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <unordered_set>
 
 namespace rivermap::dds {
+
+void downsampleForUpload(const std::vector<Eigen::Vector3d>& points, double voxel_m, std::size_t max_points,
+                         std::vector<Eigen::Vector3d>& out) {
+  thread_local std::unordered_set<std::uint64_t> seen;  // reused: no allocation per upload once grown
+  out.clear();
+  seen.clear();
+  const double inverse = 1.0 / voxel_m;
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    const auto ix = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(p.x() * inverse)) & 0x1fffff);
+    const auto iy = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(p.y() * inverse)) & 0x1fffff);
+    const auto iz = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(p.z() * inverse)) & 0x1fffff);
+    if (seen.insert(ix | iy << 21 | iz << 42).second) out.push_back(p);
+  }
+  if (out.size() > max_points) {
+    const double step = static_cast<double>(out.size()) / static_cast<double>(max_points);
+    for (std::size_t i = 0; i < max_points; ++i) out[i] = out[static_cast<std::size_t>(static_cast<double>(i) * step)];
+    out.resize(max_points);
+  }
+}
 
 std::size_t encodeScan(const std::vector<Eigen::Vector3d>& points_sensor, float scale_m, std::vector<int16_t>& xyz_q) {
   xyz_q.clear();

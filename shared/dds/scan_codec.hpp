@@ -12,6 +12,11 @@ namespace rivermap::dds {
 
 constexpr float kDefaultScanScale_m = 0.005f;  ///< +-163 m in int16, below the LiDAR's range noise
 
+/// The scan a boat uploads: one point per voxel (the first one met), at most `max_points` (an even stride
+/// over the rest keeps the spatial spread). `out` is reused.
+void downsampleForUpload(const std::vector<Eigen::Vector3d>& points, double voxel_m, std::size_t max_points,
+                         std::vector<Eigen::Vector3d>& out);
+
 /// Quantizes sensor-frame points into `xyz_q` (reused). Non-finite points and points beyond the int16
 /// range are left out; returns how many were left out.
 std::size_t encodeScan(const std::vector<Eigen::Vector3d>& points_sensor, float scale_m, std::vector<int16_t>& xyz_q);

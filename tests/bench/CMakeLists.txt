@@ -21,3 +21,9 @@ add_test(NAME odometry_bench_smoke
   COMMAND bench_odometry --pass "${CMAKE_CURRENT_BINARY_DIR}/bench_tiny/survey" --frames 40)
 set_tests_properties(odometry_bench_smoke PROPERTIES FIXTURES_REQUIRED odometry_bench_tiny
   PASS_REGULAR_EXPRESSION "PCL IterativeClosestPoint")
+
+# The shore server under load: 1, 10 and 50 boats over loopback DDS against rivermap-server, e.g.
+#   build/bin/bench_service --map out/demo/map_gt --pass out/demo/navigation
+rivermap_program(bench_service SOURCES bench_service.cpp DEPS rivermap::dds rivermap::dataset CLI11::CLI11)
+target_compile_definitions(bench_service PRIVATE RIVERMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RIVERMAP_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+add_dependencies(bench_service rivermap-server)

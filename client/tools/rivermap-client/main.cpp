@@ -13,7 +13,6 @@
 #include <map>
 #include <memory>
 #include <thread>
-#include <unordered_set>
 
 #include "client/link/shore_link.hpp"
 #include "client/link/tile_cache.hpp"
@@ -21,6 +20,7 @@
 #include "shared/core/input_error.hpp"
 #include "shared/dds/dds_profile.hpp"
 #include "shared/dds/message_conversions.hpp"
+#include "shared/dds/scan_codec.hpp"
 #include "shared/io/atomic_file.hpp"
 #include "shared/io/tum_trajectory.hpp"
 #include "shared/map/tile_id.hpp"
@@ -33,27 +33,6 @@ void onSignal(int) { g_stop.store(true); }
 
 double steadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-// One point per voxel (the first), at most `max_points`: the scan a boat uploads.
-void downsample(const std::vector<Eigen::Vector3d>& points, double voxel_m, std::size_t max_points,
-                std::vector<Eigen::Vector3d>& out, std::unordered_set<std::uint64_t>& seen) {
-  out.clear();
-  seen.clear();
-  const double inverse = 1.0 / voxel_m;
-  for (const auto& p : points) {
-    const auto ix = static_cast<std::int64_t>(std::floor(p.x() * inverse)) & 0x1fffff;
-    const auto iy = static_cast<std::int64_t>(std::floor(p.y() * inverse)) & 0x1fffff;
-    const auto iz = static_cast<std::int64_t>(std::floor(p.z() * inverse)) & 0x1fffff;
-    if (seen.insert(static_cast<std::uint64_t>(ix) | static_cast<std::uint64_t>(iy) << 21 |
-                    static_cast<std::uint64_t>(iz) << 42).second)
-      out.push_back(p);
-  }
-  if (out.size() > max_points) {  // even stride keeps the spatial spread
-    const double step = static_cast<double>(out.size()) / static_cast<double>(max_points);
-    for (std::size_t i = 0; i < max_points; ++i) out[i] = out[static_cast<std::size_t>(static_cast<double>(i) * step)];
-    out.resize(max_points);
-  }
 }
 
 struct Upload {
@@ -152,12 +131,12 @@ int main(int argc, char** argv) {
                     "correction_m,received_s,x_m,y_m,z_m,yaw_deg,reason\n";
     std::map<std::uint32_t, Upload> uploads;
     std::map<std::string, std::size_t> by_status;
-    std::vector<double> latencies_ms;
+    std::vector<double> latencies_ms, server_ms;
+    double matching_ms = 0.0;  // the odometry's scan matching (preprocess, register, map) over all sweeps
     std::size_t applied = 0, refused = 0, sent = 0, upload_bytes = 0, upload_failures = 0;
     std::uint32_t request_id = 0, tile_request_id = 0;
     rivermap::io::LidarCloud cloud;
     std::vector<Eigen::Vector3d> scan;
-    std::unordered_set<std::uint64_t> seen;
     std::optional<rivermap::map::TileId> last_tile;
     double tile_size_m = 0.0, next_status_s = 0.0, next_tile_request_s = 0.0;
     const double replay_start_s = steadySeconds();
@@ -172,9 +151,10 @@ int main(int argc, char** argv) {
       pass.loadFrame(config.pass.lidar, i, cloud);
       const auto step = localizer.step(cloud, sweeps[i].stamp_s);
       trajectory.push_back({step.stamp_s, step.T_map_lidar});
+      matching_ms += step.estimate.preprocess_ms + step.estimate.register_ms + step.estimate.map_ms;
 
       if ((i - begin) % every == 0) {
-        downsample(localizer.lastDeskewed(), voxel_m, max_points, scan, seen);
+        rivermap::dds::downsampleForUpload(localizer.lastDeskewed(), voxel_m, max_points, scan);
         std::size_t bytes = 0;
         if (!scan.empty() && link.upload(++request_id, step.stamp_s, step.T_map_lidar, localizer.covarianceAt(step.stamp_s),
                                          scan, &bytes)) {
@@ -193,6 +173,8 @@ int main(int argc, char** argv) {
           latencies_ms.push_back(latency_ms);
           uploads.erase(found);
         }
+        if (c.status != rivermap_msg_CORRECTION_REJECTED && c.status != rivermap_msg_CORRECTION_BUSY)
+          server_ms.push_back(c.processing_ms);
         ++by_status[statusName(c.status)];
         const char* verdict = "not applied";
         double d2 = 0.0, shift_m = 0.0;
@@ -273,6 +255,13 @@ int main(int argc, char** argv) {
     std::printf("boat %s: correction latency p50 %.1f ms, p99 %.1f ms, max %.1f ms (upload to answer)\n", boat_id.c_str(),
                 quantile(latencies_ms, 0.5), quantile(latencies_ms, 0.99),
                 latencies_ms.empty() ? 0.0 : *std::max_element(latencies_ms.begin(), latencies_ms.end()));
+    double server_total_ms = 0.0;
+    for (double v : server_ms) server_total_ms += v;
+    std::printf("boat %s: scan matching %.1f s total, %.2f ms per sweep; relocalization %.2f s total, %.1f ms per "
+                "request (server time, %zu requests)\n",
+                boat_id.c_str(), 1e-3 * matching_ms, trajectory.empty() ? 0.0 : matching_ms / static_cast<double>(trajectory.size()),
+                1e-3 * server_total_ms, server_ms.empty() ? 0.0 : server_total_ms / static_cast<double>(server_ms.size()),
+                server_ms.size());
     if (tiles)
       std::printf("boat %s: tiles held %zu, received %zu (%zu bytes in %zu chunks), up-to-date replies %zu\n", boat_id.c_str(),
                   tiles->held().size(), tiles->stats().tiles_received, tiles->stats().bytes_received,

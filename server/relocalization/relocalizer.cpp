@@ -356,12 +356,18 @@ RelocalizationResult Relocalizer::relocalize(const RelocalizationRequest& reques
   result.covariance = A * information.inverse() * A.transpose();
   result.covariance = 0.5 * (result.covariance + result.covariance.transpose());
 
-  if (apart(T, guess, config_.max_fine_shift_m, config_.max_fine_turn_rad)) {
+  // The fine stage may move far along the weakest direction (a coarse peak on a revetment is placed badly
+  // along it; the valley profile is there to find the minimum), not across it.
+  {
+    const Eigen::Vector3d moved = guess.inverse() * T.translation();
+    const Eigen::Vector3d weak = weakestDirection(best).head<3>().normalized();
+    const double along = std::abs(moved.dot(weak)), across = (moved - moved.dot(weak) * weak).head<2>().norm();
     const double turn = std::abs(std::remainder(yawOf(T.linear()) - yawOf(guess.linear()), 2.0 * M_PI));
-    return finish(RelocalizationStatus::kFailed,
-                  format("unstable: the fine stage moved %.2f m / %.2f deg from the coarse peak (limits %.2f m / %.1f deg)",
-                         (T.translation() - guess.translation()).head<2>().norm(), turn / kDeg, config_.max_fine_shift_m,
-                         config_.max_fine_turn_rad / kDeg));
+    if (across > config_.max_fine_shift_m || along > config_.max_fine_slide_m || turn > config_.max_fine_turn_rad)
+      return finish(RelocalizationStatus::kFailed,
+                    format("unstable: the fine stage moved %.2f m across and %.2f m along the weakest direction and %.2f deg from "
+                           "its start (limits %.2f m, %.2f m)",
+                           across, along, turn / kDeg, config_.max_fine_shift_m, config_.max_fine_slide_m));
   }
   if (result.inlier_ratio < config_.min_inlier_ratio || e.fitness_m > config_.max_fitness_m)
     return finish(RelocalizationStatus::kFailed,

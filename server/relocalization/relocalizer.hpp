@@ -67,9 +67,10 @@ struct RelocalizerConfig {
   double same_solution_m = 0.3;         ///< refined peaks closer than this (and same_solution_rad) are one solution
   double same_solution_rad = 0.0175;    ///< 1 deg
   double inlier_distance_m = 0.10;      ///< inlier: residual within this at the matched pose
-  double min_inlier_ratio = 0.45;
+  double min_inlier_ratio = 0.70;       ///< demo: true matches 0.89..1.0, scans matched at a wrong place (kidnapped priors) <= 0.52
   double max_fitness_m = 0.07;
-  double max_fine_shift_m = 0.75;       ///< the fine stage moving farther from the coarse peak: failed (unstable)
+  double max_fine_shift_m = 0.75;       ///< the fine stage moving farther from its start across the weakest direction...
+  double max_fine_slide_m = 1.5;        ///< ...or farther than this along it: failed (unstable)
   double max_fine_turn_rad = 0.05;      ///< ~3 deg
   /// Posterior sigma (x, y, z [m], roll, pitch, yaw [rad], map axes) beyond which the result is degenerate:
   /// what the scan cannot see keeps the prior's sigma, so a tight prior (z from the water level) passes.

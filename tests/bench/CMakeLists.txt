@@ -22,6 +22,12 @@ add_test(NAME odometry_bench_smoke
 set_tests_properties(odometry_bench_smoke PROPERTIES FIXTURES_REQUIRED odometry_bench_tiny
   PASS_REGULAR_EXPRESSION "PCL IterativeClosestPoint")
 
+# Relocalization: navigation scans against the survey map from 2 m / 10 deg and 10 m / 30 deg priors, rivermap
+# against PCL's NDT and ICP on the same scans, map and priors, e.g.
+#   build/bin/bench_relocalization --navigation out/demo/navigation --map out/demo/map_gt
+rivermap_program(bench_relocalization SOURCES bench_relocalization.cpp
+  DEPS rivermap::relocalization rivermap::odometry rivermap::dataset rivermap::pcl CLI11::CLI11)
+
 # The shore server under load: 1, 10 and 50 boats over loopback DDS against rivermap-server, e.g.
 #   build/bin/bench_service --map out/demo/map_gt --pass out/demo/navigation
 rivermap_program(bench_service SOURCES bench_service.cpp DEPS rivermap::dds rivermap::dataset CLI11::CLI11)

@@ -12,9 +12,7 @@
 
 #include "client/odometry/lidar_odometry.hpp"
 #include "shared/dataset/pass_dataset.hpp"
-#include "shared/sim/pass_generator.hpp"
-#include "shared/sim/world_builder.hpp"
-#include "shared/sim/world_json.hpp"
+#include "tests/support/tiny_survey.hpp"
 
 namespace rivermap::odometry {
 namespace {
@@ -36,16 +34,7 @@ class ShortPass {
   static std::filesystem::path root() {
     return std::filesystem::temp_directory_path() / ("rivermap_odometry_" + std::to_string(::getpid()));
   }
-  static dataset::PassDataset generate() {
-    std::filesystem::remove_all(root());
-    std::filesystem::create_directories(root());
-    const sim::ScenarioConfig scenario = sim::loadScenario("tiny");
-    const sim::World world = sim::buildWorld(scenario);
-    sim::writeWorldJson(root() / "world.json", world, {"survey", "navigation"});
-    sim::GenerateOptions options;
-    options.max_duration_s = kPassSeconds;
-    return dataset::PassDataset::open(sim::generatePass(scenario, world, 0, root(), options).folder);
-  }
+  static dataset::PassDataset generate() { return test::generateTinySurvey(root(), kPassSeconds); }
 };
 
 struct OdometryRun {

@@ -8,9 +8,7 @@
 
 #include "client/pipeline/online_localizer.hpp"
 #include "client/pipeline/pass_odometry.hpp"
-#include "shared/sim/pass_generator.hpp"
-#include "shared/sim/world_builder.hpp"
-#include "shared/sim/world_json.hpp"
+#include "tests/support/tiny_survey.hpp"
 
 namespace rivermap::pipeline {
 namespace {
@@ -29,16 +27,7 @@ class ShortSurvey {
   static std::filesystem::path root() {
     return std::filesystem::temp_directory_path() / ("rivermap_online_" + std::to_string(::getpid()));
   }
-  static dataset::PassDataset generate() {
-    std::filesystem::remove_all(root());
-    std::filesystem::create_directories(root());
-    const sim::ScenarioConfig scenario = sim::loadScenario("tiny");
-    const sim::World world = sim::buildWorld(scenario);
-    sim::writeWorldJson(root() / "world.json", world, {"survey", "navigation"});
-    sim::GenerateOptions options;
-    options.max_duration_s = 20.0;
-    return dataset::PassDataset::open(sim::generatePass(scenario, world, 0, root(), options).folder);
-  }
+  static dataset::PassDataset generate() { return test::generateTinySurvey(root(), 20.0); }
 };
 
 OnlineLocalizerConfig config() {

@@ -57,7 +57,7 @@ struct RelocalizerConfig {
   /// the whole fine set), or the direction counts as undetermined.
   ValleyConfig valley;
   std::size_t profile_points = 1000;
-  double min_evidence = 8.0;
+  double min_evidence = 10.0;
 
   // Acceptance.
   double min_overlap = 0.20;            ///< coarse score (mean likelihood) below this: no_map

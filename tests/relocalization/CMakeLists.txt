@@ -24,3 +24,10 @@ set_tests_properties(relocalization_cli_help PROPERTIES PASS_REGULAR_EXPRESSION 
 add_test(NAME relocalization_cli_missing_map
   COMMAND rivermap-relocalize "${CMAKE_CURRENT_BINARY_DIR}/no_such_map" "${CMAKE_CURRENT_BINARY_DIR}/no.pcd" --prior 0 0 0 0 0 0)
 set_tests_properties(relocalization_cli_missing_map PROPERTIES PASS_REGULAR_EXPRESSION "no.pcd")
+
+# bench_relocalization keeps building and working: a few tiny scans, PCL included (~5 s).
+add_test(NAME relocalization_bench_smoke
+  COMMAND bench_relocalization --navigation "${PROJECT_BINARY_DIR}/tests/mapping/navigation_tiny/navigation"
+          --map "${PROJECT_BINARY_DIR}/tests/mapping/maps/tiny_gt" --every 100 --kidnapped 3 --outside 3)
+set_tests_properties(relocalization_bench_smoke PROPERTIES FIXTURES_REQUIRED "mapping_maps;mapping_navigation"
+  PASS_REGULAR_EXPRESSION "PCL NDT.*PCL ICP.*rivermap \\(outside\\) +B +3 .*no_map 3")

@@ -59,10 +59,10 @@ InMemoryTiles* relocalization_tiny::tiles_ = nullptr;
 dataset::PassDataset* relocalization_tiny::pass_ = nullptr;
 test::UploadedScans* relocalization_tiny::scans_ = nullptr;
 
-// Measured with bench_relocalization on every 10th sweep of this pass (95 scans, seed 2026): 93.7 % success
-// from 2 m / 10 deg, 94.7 % from 10 m / 30 deg, no wrong answer reported ok; the refusals are "degenerate"
-// along the banks of the open stretches. Here every 20th sweep (48 scans) with another seed: a bound of 85 %
-// sits about 2.5 binomial sigmas below the measured rate; a wrong ok fails the test outright.
+// Measured with bench_relocalization on every 5th sweep of this pass (190 scans, seed 2026; docs/relocalization.md):
+// 94.7 % success from 2 m / 10 deg, 93.7 % from 10 m / 30 deg, no wrong answer reported ok; the refusals are
+// "degenerate" along the banks of the open stretches. Here every 20th sweep (48 scans) with another seed: a
+// bound of 85 % sits about 2.5 binomial sigmas below the measured rate; a wrong ok fails the test outright.
 TEST_F(relocalization_tiny, NavigationScansFromBothPriorClasses) {
   Relocalizer relocalizer(*tiles_, RelocalizerConfig{});
   std::mt19937_64 rng(7);

@@ -1,5 +1,7 @@
 #include "server/mapping/box_index.hpp"
 
+#include "server/mapping/grid_ring.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -66,14 +68,7 @@ double BoxIndex::distance_m(const Eigen::Vector3d& p, double max_distance_m) con
   const auto max_ring = static_cast<std::int64_t>(std::ceil(max_distance_m / cell_size_m_)) + 1;
   for (std::int64_t r = 0; r <= max_ring; ++r) {
     if (r > 0 && best <= static_cast<double>(r - 1) * cell_size_m_) break;
-    if (r == 0) {
-      visit(cx, cy);
-      continue;
-    }
-    for (std::int64_t d = -r; d <= r; ++d) {
-      visit(cx + d, cy - r), visit(cx + d, cy + r);
-      if (d != -r && d != r) visit(cx - r, cy + d), visit(cx + r, cy + d);
-    }
+    forEachRingCell(cx, cy, r, visit);
   }
   return best;
 }

@@ -1,5 +1,7 @@
 #include "server/mapping/section_lookup.hpp"
 
+#include "server/mapping/grid_ring.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -56,14 +58,7 @@ std::optional<SectionLabel> SectionLookup::labelNear(const Eigen::Vector2d& p, d
   for (std::int64_t r = 0; r <= max_ring; ++r) {
     const double reach = static_cast<double>(r - 1) * cell_size_m_;
     if (r > 0 && best && best2 <= reach * reach) break;
-    if (r == 0) {
-      visit(cx, cy);
-      continue;
-    }
-    for (std::int64_t d = -r; d <= r; ++d) {
-      visit(cx + d, cy - r), visit(cx + d, cy + r);
-      if (d != -r && d != r) visit(cx - r, cy + d), visit(cx + r, cy + d);
-    }
+    forEachRingCell(cx, cy, r, visit);
   }
   if (!best) return std::nullopt;
   return labels_[*best];

@@ -21,7 +21,8 @@ odometry::OdometryConfig odometryConfigFor(const dataset::PassDataset& pass, con
 }  // namespace
 
 OnlineLocalizer::OnlineLocalizer(const dataset::PassDataset& pass, const OnlineLocalizerConfig& config)
-    : config_(config), odometry_(odometryConfigFor(pass, config)), corrector_(config.correction) {
+    : config_(config), odometry_(odometryConfigFor(pass, config)), corrector_(config.correction),
+      reanchoring_(config.pass.reanchor) {
   const auto& manifest = pass.manifest();
   const auto& frames = pass.frames(config.pass.lidar);
   extrinsics_ = {manifest.gnss.T_body_antenna, manifest.lidar(config.pass.lidar).T_body_sensor};
@@ -44,28 +45,24 @@ OnlineLocalizer::OnlineLocalizer(const dataset::PassDataset& pass, const OnlineL
     if (here && next) motion.translation() = start->linear().transpose() * (*next - *here);
     if (here) start_pose.translation() = *here;
   }
-  // The odom frame starts as the map frame; corrections move it.
+  // The odom frame starts as the map frame; corrections and GNSS after a gap move it.
   odometry_.reset(start_pose, motion);
+  if (first_frame_ < frames.size()) reanchoring_.start(frames[first_frame_].stamp_s);
 }
 
 OnlineStep OnlineLocalizer::step(const io::LidarCloud& cloud, double stamp_s) {
   OnlineStep out;
   out.stamp_s = stamp_s;
-  std::optional<Eigen::Isometry3d> prior_odom;
-  if (previous_odom_) {
-    const Eigen::Isometry3d previous_map = corrector_.mapPose(*previous_odom_);
-    if (const auto p = positioning::lidarPositionFromFix(gnss_, stamp_s, previous_map.linear(), extrinsics_)) {
-      Eigen::Isometry3d prior_map = previous_map;
-      prior_map.translation() = *p;
-      prior_odom = corrector_.T_map_odom().inverse() * prior_map;
-    }
-  }
-  out.seeded_by_gnss = prior_odom.has_value();
-  out.estimate = odometry_.match(cloud, stamp_s, prior_odom);
-  Eigen::Isometry3d decided = out.estimate.T_map_lidar;  // odom frame
-  if (prior_odom) decided.translation() += config_.pass.gnss_blend * (prior_odom->translation() - decided.translation());
+  Eigen::Isometry3d decided = Eigen::Isometry3d::Identity();  // odom frame
+  FrameLog log;
+  const auto reanchored = gnssSlamSweep(odometry_, reanchoring_, gnss_, extrinsics_, config_.pass, cloud, stamp_s,
+                                        previous_odom_, corrector_.T_map_odom(), log, decided);
+  out.seeded_by_gnss = log.seeded_by_gnss;
+  out.estimate = log.estimate;
   odometry_.integrate(stamp_s, decided, &out.estimate);
   corrector_.addOdometry(stamp_s, decided);
+  // GNSS back after a gap moves the odom frame as a shore correction would (and pins the pose).
+  if (reanchored) corrector_.anchorAt(stamp_s, *reanchored * decided);
   out.T_map_lidar = corrector_.mapPose(decided);
   // An RTK FIX pins the pose: the boat's uncertainty starts again from here.
   if (out.seeded_by_gnss) corrector_.resetUncertaintyAt(stamp_s);

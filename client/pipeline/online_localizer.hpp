@@ -9,6 +9,7 @@
 
 #include "client/odometry/lidar_odometry.hpp"
 #include "client/pipeline/pass_odometry.hpp"
+#include "client/positioning/gnss_reanchoring.hpp"
 #include "client/positioning/map_correction.hpp"
 
 namespace rivermap::pipeline {
@@ -49,6 +50,7 @@ class OnlineLocalizer {
   std::vector<positioning::GnssObservation> gnss_;
   odometry::LidarOdometry odometry_;
   positioning::MapCorrector corrector_;
+  positioning::GnssReanchoring reanchoring_;
   std::size_t first_frame_ = 0;
   std::optional<Eigen::Isometry3d> previous_odom_;  ///< T_odom_lidar of the last sweep
   bool last_outdoor_ = false;

@@ -1,5 +1,6 @@
 #include "client/pipeline/pass_odometry.hpp"
 
+#include "client/positioning/gnss_reanchoring.hpp"
 #include "client/positioning/gnss_seed.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/nmea/nmea_log.hpp"
@@ -13,15 +14,67 @@ positioning::OdometryTrajectory asOdometry(const Trajectory& trajectory) {
   return out;
 }
 
+void loadPassGnss(const dataset::PassDataset& pass, const std::string& lidar, PassOdometryResult& result) {
+  const auto& manifest = pass.manifest();
+  result.extrinsics = {manifest.gnss.T_body_antenna, manifest.lidar(lidar).T_body_sensor};
+  result.gnss = positioning::toObservations(nmea::readNmeaLog(pass.resolve(manifest.gnss.log)),
+                                            geo::MapProjection(manifest.projection));
+}
+
+std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry,
+                                               positioning::GnssReanchoring& reanchoring,
+                                               const std::vector<positioning::GnssObservation>& gnss,
+                                               const positioning::Extrinsics& extrinsics, const PassOdometryConfig& config,
+                                               const io::LidarCloud& cloud, double stamp_s,
+                                               const std::optional<Eigen::Isometry3d>& previous_odom,
+                                               const Eigen::Isometry3d& T_map_odom, FrameLog& log,
+                                               Eigen::Isometry3d& decided_odom) {
+  std::optional<Eigen::Vector3d> fix_map;  // the LiDAR position from FIX
+  if (config.mode == Mode::kGnssSlam && previous_odom)
+    // Orientation from the last estimate (heading changes little in 0.1 s), position from the antenna.
+    fix_map = positioning::lidarPositionFromFix(gnss, stamp_s, (T_map_odom * *previous_odom).linear(), extrinsics);
+  log.stamp_s = stamp_s;
+  const positioning::FixUse use = fix_map ? reanchoring.use(stamp_s) : positioning::FixUse::kSettle;
+  // Seeded: the FIX is the initial guess, which also holds the directions the sweep cannot see. While the
+  // odom frame settles after a gap the matched pose is kept as it is; otherwise it is blended towards the FIX.
+  std::optional<Eigen::Isometry3d> prior;  // odom frame
+  if (fix_map && use != positioning::FixUse::kReanchor) {
+    prior = *previous_odom;
+    prior->translation() = T_map_odom.inverse() * *fix_map;
+    if (use == positioning::FixUse::kSeed) reanchoring.seeded(stamp_s);
+  }
+  log.seeded_by_gnss = prior.has_value();
+  log.estimate = odometry.match(cloud, stamp_s, prior);  // on the motion model unless seeded
+  decided_odom = log.estimate.T_map_lidar;
+  if (prior && use == positioning::FixUse::kSeed)
+    decided_odom.translation() += config.gnss_blend * (prior->translation() - decided_odom.translation());
+  if (!fix_map) return reanchoring.withoutFix(T_map_odom);
+  if (use == positioning::FixUse::kReanchor) return reanchoring.reanchor(stamp_s, *fix_map, decided_odom.translation(), T_map_odom);
+  if (use == positioning::FixUse::kSettle) return reanchoring.settle(stamp_s, *fix_map, decided_odom.translation(), T_map_odom);
+  return std::nullopt;
+}
+
+namespace {
+
+/// Adds the sweep to the map at the decided odom pose and records it, in the map and in the odom frame.
+void finishSweep(odometry::LidarOdometry& odometry, FrameLog& log, const Eigen::Isometry3d& decided_odom,
+                 const Eigen::Isometry3d& T_map_odom, PassOdometryResult& result) {
+  odometry.integrate(log.stamp_s, decided_odom, &log.estimate);
+  result.odom.push_back({log.stamp_s, decided_odom});
+  result.total_ms += log.estimate.preprocess_ms + log.estimate.register_ms + log.estimate.map_ms;
+  result.trajectory.push_back({log.stamp_s, T_map_odom * decided_odom});
+  result.frames.push_back(std::move(log));
+}
+
+}  // namespace
+
 PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassOdometryConfig& config,
                                    const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto& manifest = pass.manifest();
   const auto& lidar = manifest.lidar(config.lidar);
   const auto& frames = pass.frames(config.lidar);
   PassOdometryResult result;
-  result.extrinsics = {manifest.gnss.T_body_antenna, lidar.T_body_sensor};
-  result.gnss = positioning::toObservations(nmea::readNmeaLog(pass.resolve(manifest.gnss.log)),
-                                            geo::MapProjection(manifest.projection));
+  loadPassGnss(pass, config.lidar, result);
 
   // Start: the first FIX baseline (both modes: conventional SLAM needs a start pose in the map too).
   // From the first sweep asked for: a run over part of a pass starts where that part starts.
@@ -62,32 +115,22 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
 
   const std::size_t end = config.max_frames ? std::min(frames.size(), first + config.max_frames) : frames.size();
   io::LidarCloud cloud;  // reused: no per-sweep allocation once grown
-  std::optional<Eigen::Isometry3d> previous;
+  // The odometry and its local map live in an odom frame; T_map_odom moves only when GNSS comes back after a
+  // gap (positioning/gnss_reanchoring), so the map stays one rigid frame and the increments stay clean.
+  Eigen::Isometry3d T_map_odom = Eigen::Isometry3d::Identity();
+  positioning::GnssReanchoring reanchoring(config.reanchor);
+  if (first < end) reanchoring.start(frames[first].stamp_s);
+  std::optional<Eigen::Isometry3d> previous;  // T_odom_lidar of the last sweep
   for (std::size_t i = first; i < end; ++i) {
+    const double stamp_s = frames[i].stamp_s;
     pass.loadFrame(config.lidar, i, cloud);
-    std::optional<Eigen::Isometry3d> prior;
-    if (config.mode == Mode::kGnssSlam && previous) {
-      // Orientation from the last estimate (heading changes little in 0.1 s), position from the antenna.
-      if (const auto p = positioning::lidarPositionFromFix(result.gnss, frames[i].stamp_s, previous->linear(), result.extrinsics)) {
-        prior = *previous;
-        prior->translation() = *p;
-      }
-    }
     FrameLog log;
-    log.stamp_s = frames[i].stamp_s;
-    log.seeded_by_gnss = prior.has_value();
-    log.estimate = odometry.match(cloud, frames[i].stamp_s, prior);
-    Eigen::Isometry3d decided = log.estimate.T_map_lidar;
-    if (prior) decided.translation() += config.gnss_blend * (prior->translation() - decided.translation());
-    odometry.integrate(frames[i].stamp_s, decided, &log.estimate);
-    // Increments of the scan matching alone, chained: what the offline adjustment treats as odometry.
-    const Eigen::Isometry3d step = previous ? Eigen::Isometry3d(previous->inverse() * log.estimate.T_map_lidar)
-                                            : Eigen::Isometry3d::Identity();
-    result.relative.push_back({log.stamp_s, result.relative.empty() ? decided : result.relative.back().T_map_frame * step});
+    Eigen::Isometry3d decided = Eigen::Isometry3d::Identity();
+    if (const auto refit = gnssSlamSweep(odometry, reanchoring, result.gnss, result.extrinsics, config, cloud, stamp_s,
+                                         previous, T_map_odom, log, decided))
+      T_map_odom = *refit;
+    finishSweep(odometry, log, decided, T_map_odom, result);
     previous = decided;
-    result.total_ms += log.estimate.preprocess_ms + log.estimate.register_ms + log.estimate.map_ms;
-    result.trajectory.push_back({log.stamp_s, decided});
-    result.frames.push_back(std::move(log));
     if (progress) progress(i + 1 - first, end - first);
   }
   return result;

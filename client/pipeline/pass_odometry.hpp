@@ -3,11 +3,13 @@
 // (every sweep bracketed by RTK FIX epochs is seeded by the antenna through the lever arm), then the
 // offline trajectories (paper method, least squares) and the online seamless estimate over its result.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "client/odometry/lidar_odometry.hpp"
 #include "client/positioning/gnss_observation.hpp"
+#include "client/positioning/gnss_reanchoring.hpp"
 #include "client/positioning/pose_track.hpp"
 #include "shared/core/trajectory.hpp"
 #include "shared/dataset/pass_dataset.hpp"
@@ -25,6 +27,8 @@ struct PassOdometryConfig {
   /// (0.3 at 10 Hz: a time constant of ~0.3 s). The sweep enters the local map at the blended pose, so the
   /// map stays georeferenced instead of carrying the odometry's drift into the open sky.
   double gnss_blend = 0.3;
+  /// GNSS/SLAM: when FIX comes back after a gap, the odom frame is moved onto it instead of the sweeps.
+  positioning::ReanchorSettings reanchor;
   std::size_t first_frame = 0, max_frames = 0;  ///< 0: to the end
 };
 
@@ -35,8 +39,11 @@ struct FrameLog {
 };
 
 struct PassOdometryResult {
-  Trajectory trajectory;                     ///< T_map_lidar per sweep (GNSS/SLAM: blended with FIX)
-  Trajectory relative;                       ///< the scan matching's own increments chained (for adjustment)
+  Trajectory trajectory;                     ///< T_map_lidar per sweep (GNSS/SLAM: blended with FIX, re-anchored)
+  /// The same poses in the odom frame, which moves against the map only where GNSS returns after a gap: FIX
+  /// seeds between gaps, the scan matching alone across them, and none of the re-anchoring jumps. What the
+  /// offline trajectories take as odometry.
+  Trajectory odom;
   std::vector<FrameLog> frames;
   std::vector<positioning::GnssObservation> gnss;
   positioning::Extrinsics extrinsics;
@@ -44,9 +51,26 @@ struct PassOdometryResult {
   bool local_frame = false;                  ///< no GNSS start: poses are relative to the first sweep
 };
 
+/// The pass's GNSS observations (map frame) and the antenna / LiDAR extrinsics, as runPassOdometry reads them.
+/// Throws InputError for an unknown LiDAR or an unreadable GNSS log.
+void loadPassGnss(const dataset::PassDataset& pass, const std::string& lidar, PassOdometryResult& result);
+
 /// Throws InputError when the pass has no usable start (no FIX baseline) or unreadable frames.
 PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassOdometryConfig& config,
                                    const std::function<void(std::size_t done, std::size_t total)>& progress = {});
+
+/// One GNSS/SLAM sweep in the odom frame (conventional mode: the scan matching alone), shared by the pass
+/// pipeline and the online localizer: seeds the match with the FIX when two epochs bracket the sweep, blends
+/// it towards the FIX, and re-anchors the odom frame after a gap. Writes the log and the decided odom pose
+/// (which the caller adds to the map); returns the new T_map_odom when it moves.
+std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry,
+                                               positioning::GnssReanchoring& reanchoring,
+                                               const std::vector<positioning::GnssObservation>& gnss,
+                                               const positioning::Extrinsics& extrinsics, const PassOdometryConfig& config,
+                                               const io::LidarCloud& cloud, double stamp_s,
+                                               const std::optional<Eigen::Isometry3d>& previous_odom,
+                                               const Eigen::Isometry3d& T_map_odom, FrameLog& log,
+                                               Eigen::Isometry3d& decided_odom);
 
 /// The odometry result as the positioning library wants it (the map frame doubles as the odom frame).
 positioning::OdometryTrajectory asOdometry(const Trajectory& trajectory);

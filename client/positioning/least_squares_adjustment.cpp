@@ -50,9 +50,10 @@ Matrix6d defaultEdgeInformation(const OdometryFrame& a, const OdometryFrame& b, 
   const double dist = rel.translation().norm();
   const double turn = std::abs(wrapAngle(yawOf(b.T_odom_lidar.linear()) - yawOf(a.T_odom_lidar.linear())));
   const double st = std::max(s.min_sigma_m, s.odometry_sigma_per_m * dist);
+  const double sz = std::max(s.min_sigma_m, s.vertical_sigma_per_m * dist);
   const double sr = std::max(s.min_sigma_rad, s.yaw_sigma_per_m * dist + s.yaw_sigma_per_rad * turn);
   Eigen::Matrix<double, 6, 1> d;
-  d << 1 / (st * st), 1 / (st * st), 1 / (st * st), 1 / (sr * sr), 1 / (sr * sr), 1 / (sr * sr);
+  d << 1 / (st * st), 1 / (st * st), 1 / (sz * sz), 1 / (sr * sr), 1 / (sr * sr), 1 / (sr * sr);
   return d.asDiagonal();
 }
 

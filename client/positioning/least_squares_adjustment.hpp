@@ -33,8 +33,13 @@ using EdgeInformation = std::function<std::optional<Eigen::Matrix<double, 6, 6>>
 
 struct LeastSquaresSettings {
   std::size_t keyframe_every = 1;         ///< nodes every N frames (1: every frame)
-  double odometry_sigma_per_m = 0.01;     ///< translation 1-sigma per metre travelled [m/m]
-  double yaw_sigma_per_m = 0.002;         ///< yaw 1-sigma per metre travelled [rad/m]
+  // The scan matching's heading is good (the banks show it), its horizontal translation much less so (a
+  // river is monotonous along its axis, and the odometry slips there), its height is held by the water-level
+  // prior: loose in translation and tight in yaw, the adjustment spreads a misclosure along the track as
+  // the compass rule does instead of bending the heading. Measured on tiny and demo (docs/odometry.md).
+  double odometry_sigma_per_m = 0.2;      ///< horizontal translation 1-sigma per metre travelled [m/m]
+  double vertical_sigma_per_m = 0.06;     ///< vertical [m/m]
+  double yaw_sigma_per_m = 0.0005;        ///< yaw 1-sigma per metre travelled [rad/m]
   double yaw_sigma_per_rad = 0.01;        ///< yaw 1-sigma per radian turned [rad/rad]
   double min_sigma_m = 0.002;             ///< floor of the translation sigma of an edge [m]
   double min_sigma_rad = 0.0002;          ///< floor of the yaw sigma of an edge [rad]
@@ -43,7 +48,7 @@ struct LeastSquaresSettings {
   double scale_bias_sigma = 0.05;         ///< prior 1-sigma of the scale error [-]
   double yaw_bias_sigma_rad_per_m = 0.005;  ///< prior 1-sigma of the yaw drift [rad/m]
   KindSelection kinds;                    ///< which solution kinds are used
-  double float_sigma_scale = 2.0;         ///< FLOAT sigmas multiplied by this (its errors are correlated)
+  double float_sigma_scale = 3.0;         ///< FLOAT sigmas multiplied by this (its errors are correlated)
   bool exclude_rejected_fix = true;       ///< leave out the FIX epochs rejectWrongFix flags
   RobustLoss loss = RobustLoss::kCauchy;
   double loss_scale = 3.0;                ///< on the whitened residual norm (sigmas)

@@ -26,9 +26,11 @@ add_test(NAME odometry_cli_help COMMAND $<TARGET_FILE:rivermap-odometry> --help)
 set_tests_properties(odometry_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "gnss-slam.*conventional.*--paper.*--adjusted")
 
 # Regression gates on the tiny survey: the whole GNSS/SLAM chain (simulator -> odometry -> least squares and
-# the paper's offline method -> evaluation). The results are chaotic in small changes (the sampling seed alone
-# moves the adjusted overall ATE between 0.23 and 1.05 m over five seeds), so the bounds sit above that
-# spread: they catch breakage, not the issue's targets (docs/odometry.md has both). Tighten as it improves.
+# the paper's offline method -> evaluation). Overall and open sky are chaotic in small changes (an odometry
+# slip in a FLOAT stretch along a monotonous bank: the sampling seed moves the adjusted overall ATE between
+# 0.09 and 0.90 m over five seeds), so that bound sits above the spread. The long cover no longer is (0.10 to
+# 0.19 m over the same seeds since the odom frame is re-anchored after covers): it is gated at 0.25 m.
+# docs/odometry.md has the figures and the issue's targets.
 set(_tiny "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny")
 # Both passes: the service tests (tests/service) build a map from this survey and sail the navigation pass.
 add_test(NAME odometry_regression_tiny_data
@@ -48,12 +50,12 @@ foreach(trajectory adjusted paper)
 endforeach()
 add_test(NAME odometry_regression_tiny_adjusted
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/adjusted.json
-          "-DCHECKS=all:horizontal:1.3;short_cover:horizontal:0.12;long_cover:horizontal:0.8;all:vertical:0.10"
+          "-DCHECKS=all:horizontal:1.3;short_cover:horizontal:0.12;long_cover:horizontal:0.25;all:vertical:0.10"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_tiny_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_adjusted)
 add_test(NAME odometry_regression_tiny_paper
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/paper.json
-          "-DCHECKS=all:horizontal:1.5;short_cover:horizontal:0.12;long_cover:horizontal:0.9;all:vertical:0.10"
+          "-DCHECKS=all:horizontal:1.5;short_cover:horizontal:0.12;long_cover:horizontal:0.25;all:vertical:0.10"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_tiny_paper PROPERTIES FIXTURES_REQUIRED odometry_regression_paper)
 

@@ -32,6 +32,18 @@ void report(const char* name, const Trajectory& est) {
 /// (random-walk weights plus one pass-wide scale and yaw-rate bias) comes within a few centimetres of it.
 constexpr double kLsqMargin_m = 0.04;
 
+/// The weights that match simulateOdometry's errors: a linear yaw drift with accurate translation. The
+/// defaults are set for the real scan matching (loose translation, tight yaw) and are measured on tiny and
+/// demo passes by the regression tests instead.
+LeastSquaresSettings simulatedOdometryWeights() {
+  LeastSquaresSettings s;
+  s.odometry_sigma_per_m = 0.01;
+  s.vertical_sigma_per_m = 0.01;
+  s.yaw_sigma_per_m = 0.002;
+  s.float_sigma_scale = 2.0;
+  return s;
+}
+
 class positioning_offline : public ::testing::Test {
  protected:
   const TinyPass& pass = TinyPass::get();
@@ -87,7 +99,7 @@ TEST_F(positioning_offline, PaperMethodAndLeastSquares) {
   const OfflineResult paper = paperOfflineTrajectory(odo, pass.observations, pass.extrinsics);
   report("paper (interp+trav)", paper.poses);
   const auto t0 = std::chrono::steady_clock::now();
-  const LeastSquaresResult lsq = adjustLeastSquares(odo, pass.observations, pass.extrinsics);
+  const LeastSquaresResult lsq = adjustLeastSquares(odo, pass.observations, pass.extrinsics, simulatedOdometryWeights());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report("least squares", lsq.poses);
   std::printf("least squares: %zu nodes, %zu GNSS, %d iterations, cost %.1f -> %.1f, %.3f s\n", lsq.nodes,
@@ -130,8 +142,8 @@ TEST_F(positioning_offline, WrongFixJumpIsRejectedNotFollowed) {
     false_alarms += !was_changed && flags[i];
   }
   const OfflineResult paper = paperOfflineTrajectory(odo, obs, pass.extrinsics);
-  const LeastSquaresResult lsq = adjustLeastSquares(odo, obs, pass.extrinsics);
-  LeastSquaresSettings no_flags;
+  const LeastSquaresResult lsq = adjustLeastSquares(odo, obs, pass.extrinsics, simulatedOdometryWeights());
+  LeastSquaresSettings no_flags = simulatedOdometryWeights();
   no_flags.exclude_rejected_fix = false;  // the robust loss alone
   const LeastSquaresResult robust_only = adjustLeastSquares(odo, obs, pass.extrinsics, no_flags);
   std::printf("wrong FIX: %zu of %zu caught, %zu false alarms; worst error at those epochs: paper %.3f, "

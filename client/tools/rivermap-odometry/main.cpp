@@ -61,6 +61,20 @@ void printResidualTable(const rivermap::dataset::PassDataset& pass, const riverm
   }
 }
 
+/// The offline and online estimates start from the poses in the odom frame: the map-frame trajectory jumps
+/// wherever GNSS re-anchors it after a cover, and an adjustment would take those jumps for motion.
+void writeOfflineTrajectories(const rivermap::positioning::OdometryTrajectory& odometry,
+                              const rivermap::pipeline::PassOdometryResult& inputs, const std::string& paper_out,
+                              const std::string& adjusted_out, const std::string& online_out) {
+  namespace positioning = rivermap::positioning;
+  if (!paper_out.empty())
+    rivermap::io::writeTum(paper_out, positioning::paperOfflineTrajectory(odometry, inputs.gnss, inputs.extrinsics).poses);
+  if (!adjusted_out.empty())
+    rivermap::io::writeTum(adjusted_out, positioning::adjustLeastSquares(odometry, inputs.gnss, inputs.extrinsics).poses);
+  if (!online_out.empty())
+    rivermap::io::writeTum(online_out, positioning::runSeamless(odometry, inputs.gnss, inputs.extrinsics).poses);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,7 +88,7 @@ int main(int argc, char** argv) {
       "(paper: short covers interpolated, long covers as traverses; least squares over the pass) and the online\n"
       "seamless estimate. Score them with rivermap-eval."};
   std::string pass_dir, out = "odometry.tum", log_path, metric = "point-to-plane", mode = "gnss-slam";
-  std::string paper_out, adjusted_out, online_out;
+  std::string paper_out, adjusted_out, online_out, odom_out, from_odometry;
   rivermap::pipeline::PassOdometryConfig config;
   bool band = false, no_remap = false, level = true;
   app.add_option("pass", pass_dir, "dataset pass folder")->required();
@@ -88,6 +102,12 @@ int main(int argc, char** argv) {
   app.add_option("--paper", paper_out, "also write the paper's offline trajectory (interpolation + traverse)");
   app.add_option("--adjusted", adjusted_out, "also write the least-squares adjusted trajectory");
   app.add_option("--online", online_out, "also write the online seamless estimate");
+  app.add_option("--odom", odom_out,
+                 "also write the poses in the odom frame (no re-anchoring jumps after covers): the odometry that\n"
+                 "the offline and online estimates start from");
+  app.add_option("--from-odometry", from_odometry,
+                 "skip the scan matching: read that odometry (an --odom TUM of this pass) and write only\n"
+                 "--paper / --adjusted / --online")->check(CLI::ExistingFile);
   app.add_option("--first", config.first_frame, "first frame index");
   app.add_option("--frames", config.max_frames, "number of frames (0: all)");
   app.add_option("--points", config.odometry.preprocess.max_sampled_points, "points sampled per sweep")->capture_default_str();
@@ -104,6 +124,13 @@ int main(int argc, char** argv) {
     config.odometry.icp.remap_degenerate = !no_remap;
     config.level_prior = level;
     const auto pass = rivermap::dataset::PassDataset::open(pass_dir);
+    if (!from_odometry.empty()) {
+      rivermap::pipeline::PassOdometryResult inputs;
+      rivermap::pipeline::loadPassGnss(pass, config.lidar, inputs);
+      writeOfflineTrajectories(rivermap::pipeline::asOdometry(rivermap::io::readTum(from_odometry)), inputs, paper_out,
+                               adjusted_out, online_out);
+      return 0;
+    }
     const auto result = rivermap::pipeline::runPassOdometry(pass, config, [](std::size_t done, std::size_t total) {
       if (done % 200 == 0 || done == total) std::fprintf(stderr, "\r  frame %zu / %zu", done, total);
     });
@@ -113,13 +140,8 @@ int main(int argc, char** argv) {
     printResidualTable(pass, result);
     rivermap::io::writeTum(out, result.trajectory);
     writeFrameLog(log_path.empty() ? out + ".csv" : log_path, result);
-    const auto odometry = rivermap::pipeline::asOdometry(result.trajectory);
-    if (!paper_out.empty())
-      rivermap::io::writeTum(paper_out, rivermap::positioning::paperOfflineTrajectory(odometry, result.gnss, result.extrinsics).poses);
-    if (!adjusted_out.empty())
-      rivermap::io::writeTum(adjusted_out, rivermap::positioning::adjustLeastSquares(odometry, result.gnss, result.extrinsics).poses);
-    if (!online_out.empty())
-      rivermap::io::writeTum(online_out, rivermap::positioning::runSeamless(odometry, result.gnss, result.extrinsics).poses);
+    if (!odom_out.empty()) rivermap::io::writeTum(odom_out, result.odom);
+    writeOfflineTrajectories(rivermap::pipeline::asOdometry(result.odom), result, paper_out, adjusted_out, online_out);
     return 0;
   } catch (const rivermap::InputError& error) {
     std::fprintf(stderr, "rivermap-odometry: %s\n", error.what());

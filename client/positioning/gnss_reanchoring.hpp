@@ -1,0 +1,63 @@
+#pragma once
+// GNSS/SLAM after a cover: while GNSS is out the odometry drifts (metres and tenths of a degree after the
+// expressway). Pulling the sweeps back onto the first FIX after the gap would bend the local map across the
+// drift and put the pull into the scan matching's increments, which the offline adjustment takes for motion.
+// Instead the odometry stays in its own rigid odom frame and T_map_odom absorbs the drift:
+//  1. at the first FIX after the gap, in x and y (that sweep is matched on the motion model);
+//  2. while the FIX track since then is settling (shorter than settle_baseline_m and max_settle_s), the FIX
+//     still seeds the scan matching (and holds what the sweep cannot see) but does not pull the matched pose;
+//     the odom and FIX positions are collected;
+//  3. then a 2D fit of the odom track onto the FIX track gives x, y and yaw, and seeding resumes, pulling only
+//     against the odometry's small errors as before the gap. A FIX run that ends while settling is fitted
+//     with what it has when it spans at least min_baseline_m.
+#include <Eigen/Geometry>
+#include <optional>
+#include <vector>
+
+namespace rivermap::positioning {
+
+struct ReanchorSettings {
+  double after_gap_s = 1.0;          ///< a FIX after a gap longer than this re-anchors the odom frame [s]
+  double min_baseline_m = 5.0;       ///< shortest FIX track that gives the yaw [m]
+  double settle_baseline_m = 15.0;   ///< FIX track collected before the fit and seeding again [m]
+  double max_settle_s = 6.0;         ///< or this long: the scan matching alone may slip in a monotonous stretch [s]
+};
+
+enum class FixUse { kSeed, kReanchor, kSettle };
+
+class GnssReanchoring {
+ public:
+  explicit GnssReanchoring(const ReanchorSettings& settings = {}) : settings_(settings) {}
+
+  /// The odometry starts at a FIX pose (position and baseline heading) at `stamp_s`: seeding from there.
+  void start(double stamp_s) { last_fix_s_ = stamp_s; }
+  /// What a sweep at `stamp_s` with a FIX-derived position does with it.
+  FixUse use(double stamp_s) const;
+
+  /// kReanchor: T_map_odom that puts the odom position on the FIX-derived position (x, y only; the water-level
+  /// prior holds the height), keeping the rotation of `T_map_odom`.
+  Eigen::Isometry3d reanchor(double stamp_s, const Eigen::Vector3d& p_map_lidar, const Eigen::Vector3d& p_odom_lidar,
+                             const Eigen::Isometry3d& T_map_odom);
+  /// kSettle: collects the pair; returns the fitted T_map_odom (x, y, yaw) once the track has settled.
+  std::optional<Eigen::Isometry3d> settle(double stamp_s, const Eigen::Vector3d& p_map_lidar,
+                                          const Eigen::Vector3d& p_odom_lidar, const Eigen::Isometry3d& T_map_odom);
+  /// kSeed: the sweep was seeded.
+  void seeded(double stamp_s) { last_fix_s_ = stamp_s; }
+  /// A sweep without FIX: ends a settling track, fitted if it spans min_baseline_m.
+  std::optional<Eigen::Isometry3d> withoutFix(const Eigen::Isometry3d& T_map_odom);
+
+ private:
+  struct Pair {
+    Eigen::Vector2d map, odom;
+  };
+  Eigen::Isometry3d fit(const Eigen::Isometry3d& T_map_odom) const;
+
+  ReanchorSettings settings_;
+  double last_fix_s_ = -1e300;
+  bool settling_ = false;
+  std::vector<Pair> track_;  ///< since the last re-anchor (cleared, not freed: no allocation once grown)
+  double track_length_m_ = 0.0;  ///< of the FIX track [m]
+  double settle_start_s_ = 0.0;
+};
+
+}  // namespace rivermap::positioning

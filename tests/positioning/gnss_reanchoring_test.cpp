@@ -1,0 +1,106 @@
+// Re-anchoring the odom frame when FIX returns after a cover: the odometry drifted by a rigid error (3 m and
+// 0.8 deg, like the demo's expressway); the first FIX moves the frame in x and y, the settled FIX track gives
+// the yaw, and sweeps in between are neither pulled nor lost. Short gaps, short or slow tracks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "client/positioning/gnss_reanchoring.hpp"
+
+namespace rivermap::positioning {
+namespace {
+
+Eigen::Isometry3d rigid(double x, double y, double yaw_rad) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() << x, y, 0.0;
+  return T;
+}
+
+double yawOf(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
+
+// The boat leaves a cover at 2.5 m/s on a gentle arc, 10 Hz sweeps, FIX noise 2 cm.
+struct Exit {
+  Eigen::Isometry3d T_map_odom_true = rigid(3.1, -1.4, 0.014);  // what the drift did to the odom frame
+  std::mt19937 rng{7};
+  std::normal_distribution<double> noise{0.0, 0.02};
+  Eigen::Vector3d mapAt(double t) const {
+    const double s = 2.5 * t, radius = 400.0;
+    return {radius * std::sin(s / radius), radius * (1.0 - std::cos(s / radius)), 1.8};
+  }
+  Eigen::Vector3d odomAt(double t) const { return T_map_odom_true.inverse() * mapAt(t); }
+  Eigen::Vector3d fixAt(double t) { return mapAt(t) + Eigen::Vector3d(noise(rng), noise(rng), 0.0); }
+};
+
+TEST(positioning_reanchoring, FirstFixMovesTheFrameThenTheSettledTrackGivesTheYaw) {
+  Exit exit;
+  GnssReanchoring r;
+  r.start(0.0);
+  EXPECT_EQ(r.use(0.1), FixUse::kSeed);
+  EXPECT_EQ(r.use(5.0), FixUse::kReanchor);  // FIX back after 4.9 s
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T = r.reanchor(5.0, exit.fixAt(5.0), exit.odomAt(5.0), T);
+  // x and y land on the FIX there; the yaw is still the odometry's.
+  EXPECT_LT(((T * exit.odomAt(5.0)) - exit.mapAt(5.0)).head<2>().norm(), 0.05);
+  EXPECT_DOUBLE_EQ(yawOf(T), 0.0);
+  int settling = 0;
+  std::optional<Eigen::Isometry3d> fitted;
+  for (double t = 5.1; t < 20.0 && !fitted; t += 0.1) {
+    ASSERT_EQ(r.use(t), FixUse::kSettle);
+    ++settling;
+    fitted = r.settle(t, exit.fixAt(t), exit.odomAt(t), T);
+  }
+  ASSERT_TRUE(fitted.has_value());
+  // 15 m of track at 2.5 m/s: 6 s, i.e. the settling ends at the baseline or the time cap, whichever first.
+  EXPECT_GE(settling, 55);
+  EXPECT_LE(settling, 61);
+  EXPECT_NEAR(yawOf(*fitted), 0.014, 0.002);  // 0.1 deg from a 15 m track with 2 cm noise
+  EXPECT_LT(((*fitted * exit.odomAt(20.0)) - exit.mapAt(20.0)).head<2>().norm(), 0.05);
+  EXPECT_EQ(r.use(11.2), FixUse::kSeed);
+}
+
+TEST(positioning_reanchoring, AFixRunEndingWhileSettlingIsFittedIfLongEnough) {
+  Exit exit;
+  GnssReanchoring r;
+  r.start(0.0);
+  Eigen::Isometry3d T = r.reanchor(5.0, exit.fixAt(5.0), exit.odomAt(5.0), Eigen::Isometry3d::Identity());
+  for (double t = 5.1; t < 8.05; t += 0.1) ASSERT_FALSE(r.settle(t, exit.fixAt(t), exit.odomAt(t), T));  // 7.5 m
+  const auto fitted = r.withoutFix(T);  // the next sweep has no FIX (a short cover)
+  ASSERT_TRUE(fitted.has_value());
+  EXPECT_NEAR(yawOf(*fitted), 0.014, 0.005);
+  EXPECT_FALSE(r.withoutFix(*fitted).has_value());  // once
+}
+
+TEST(positioning_reanchoring, ATrackTooShortForAYawKeepsTheTranslation) {
+  Exit exit;
+  GnssReanchoring r;
+  r.start(0.0);
+  const Eigen::Isometry3d T = r.reanchor(5.0, exit.fixAt(5.0), exit.odomAt(5.0), Eigen::Isometry3d::Identity());
+  for (double t = 5.1; t < 6.05; t += 0.1) ASSERT_FALSE(r.settle(t, exit.fixAt(t), exit.odomAt(t), T));  // 2.5 m
+  EXPECT_FALSE(r.withoutFix(T).has_value());
+  // A boat holding station after the gap: the time cap ends the settling without a yaw.
+  GnssReanchoring still;
+  still.start(0.0);
+  const Eigen::Isometry3d T2 = still.reanchor(5.0, exit.mapAt(5.0), exit.odomAt(5.0), Eigen::Isometry3d::Identity());
+  std::optional<Eigen::Isometry3d> fitted;
+  double t = 5.1;
+  for (; t < 12.0 && still.use(t) == FixUse::kSettle; t += 0.1) fitted = still.settle(t, exit.mapAt(5.0), exit.odomAt(5.0), T2);
+  EXPECT_FALSE(fitted.has_value());
+  EXPECT_LT(t, 11.2);  // ended by max_settle_s
+  EXPECT_EQ(still.use(t), FixUse::kSeed);
+}
+
+TEST(positioning_reanchoring, ShortGapsKeepSeeding) {
+  GnssReanchoring r;
+  r.start(0.0);
+  for (double t = 0.1; t < 3.0; t += 0.1) {
+    ASSERT_EQ(r.use(t), FixUse::kSeed);
+    r.seeded(t);
+  }
+  EXPECT_EQ(r.use(3.9), FixUse::kSeed);     // 0.9 s without FIX
+  EXPECT_EQ(r.use(4.05), FixUse::kReanchor);  // 1.05 s
+}
+
+}  // namespace
+}  // namespace rivermap::positioning

@@ -19,7 +19,10 @@ namespace rivermap::positioning {
 struct ReanchorSettings {
   double after_gap_s = 1.0;          ///< a FIX after a gap longer than this re-anchors the odom frame [s]
   double min_baseline_m = 5.0;       ///< shortest FIX track that gives the yaw [m]
-  double settle_baseline_m = 15.0;   ///< FIX track collected before the fit and seeding again [m]
+  /// FIX track collected before the fit and pulling again [m]. Longer is not better: the unpulled scan
+  /// matching errs in translation over it (demo: 15 m gave 0.07-0.10 deg median heading error in the open,
+  /// 8 m 0.05-0.06 deg, and the map's median distance to the true surfaces 4.6 cm against 2.6 cm).
+  double settle_baseline_m = 8.0;
   double max_settle_s = 6.0;         ///< or this long: the scan matching alone may slip in a monotonous stretch [s]
 };
 

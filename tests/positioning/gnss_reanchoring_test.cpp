@@ -52,12 +52,12 @@ TEST(positioning_reanchoring, FirstFixMovesTheFrameThenTheSettledTrackGivesTheYa
     fitted = r.settle(t, exit.fixAt(t), exit.odomAt(t), T);
   }
   ASSERT_TRUE(fitted.has_value());
-  // 15 m of track at 2.5 m/s: 6 s, i.e. the settling ends at the baseline or the time cap, whichever first.
-  EXPECT_GE(settling, 55);
-  EXPECT_LE(settling, 61);
-  EXPECT_NEAR(yawOf(*fitted), 0.014, 0.002);  // 0.1 deg from a 15 m track with 2 cm noise
+  // 8 m of FIX track at 2.5 m/s (noise lengthens it a little): about 32 sweeps.
+  EXPECT_GE(settling, 25);
+  EXPECT_LE(settling, 33);
+  EXPECT_NEAR(yawOf(*fitted), 0.014, 0.004);  // 0.23 deg from an 8 m track with 2 cm noise
   EXPECT_LT(((*fitted * exit.odomAt(20.0)) - exit.mapAt(20.0)).head<2>().norm(), 0.05);
-  EXPECT_EQ(r.use(11.2), FixUse::kSeed);
+  EXPECT_EQ(r.use(9.0), FixUse::kSeed);
 }
 
 TEST(positioning_reanchoring, AFixRunEndingWhileSettlingIsFittedIfLongEnough) {
@@ -65,7 +65,7 @@ TEST(positioning_reanchoring, AFixRunEndingWhileSettlingIsFittedIfLongEnough) {
   GnssReanchoring r;
   r.start(0.0);
   Eigen::Isometry3d T = r.reanchor(5.0, exit.fixAt(5.0), exit.odomAt(5.0), Eigen::Isometry3d::Identity());
-  for (double t = 5.1; t < 8.05; t += 0.1) ASSERT_FALSE(r.settle(t, exit.fixAt(t), exit.odomAt(t), T));  // 7.5 m
+  for (double t = 5.1; t < 7.55; t += 0.1) ASSERT_FALSE(r.settle(t, exit.fixAt(t), exit.odomAt(t), T));  // 6.2 m
   const auto fitted = r.withoutFix(T);  // the next sweep has no FIX (a short cover)
   ASSERT_TRUE(fitted.has_value());
   EXPECT_NEAR(yawOf(*fitted), 0.014, 0.005);

@@ -38,7 +38,7 @@ add_test(NAME odometry_regression_tiny_data
 set_tests_properties(odometry_regression_tiny_data PROPERTIES FIXTURES_SETUP odometry_regression)
 add_test(NAME odometry_regression_tiny_run
   COMMAND rivermap-odometry "${_tiny}/survey" -o "${_tiny}/gnss_slam.tum" --paper "${_tiny}/paper.tum"
-          --adjusted "${_tiny}/adjusted.tum")
+          --adjusted "${_tiny}/adjusted.tum" --odom "${_tiny}/odom.tum")
 set_tests_properties(odometry_regression_tiny_run PROPERTIES FIXTURES_SETUP odometry_regression_run
   FIXTURES_REQUIRED odometry_regression)
 foreach(trajectory adjusted paper)
@@ -58,6 +58,24 @@ add_test(NAME odometry_regression_tiny_paper
           "-DCHECKS=all:horizontal:1.5;short_cover:horizontal:0.12;long_cover:horizontal:0.25;all:vertical:0.10"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_tiny_paper PROPERTIES FIXTURES_REQUIRED odometry_regression_paper)
+# --from-odometry re-runs the adjustment from the written odom-frame poses (TUM precision): the same gates hold.
+add_test(NAME odometry_cli_from_odometry
+  COMMAND rivermap-odometry "${_tiny}/survey" --from-odometry "${_tiny}/odom.tum" --adjusted "${_tiny}/adjusted_again.tum")
+set_tests_properties(odometry_cli_from_odometry PROPERTIES FIXTURES_REQUIRED odometry_regression_run
+  FIXTURES_SETUP odometry_from_odometry)
+add_test(NAME odometry_cli_from_odometry_eval
+  COMMAND rivermap-eval --gt "${_tiny}/survey/ground_truth/T_map_vlp32c.tum" --est "${_tiny}/adjusted_again.tum"
+          --labels "${_tiny}/survey/labels.csv" --json "${_tiny}/adjusted_again.json")
+set_tests_properties(odometry_cli_from_odometry_eval PROPERTIES FIXTURES_REQUIRED odometry_from_odometry
+  FIXTURES_SETUP odometry_from_odometry_eval)
+add_test(NAME odometry_cli_from_odometry_gates
+  COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/adjusted_again.json
+          "-DCHECKS=all:horizontal:1.3;short_cover:horizontal:0.12;long_cover:horizontal:0.25;all:vertical:0.10"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
+set_tests_properties(odometry_cli_from_odometry_gates PROPERTIES FIXTURES_REQUIRED odometry_from_odometry_eval)
+add_test(NAME odometry_cli_from_odometry_missing
+  COMMAND rivermap-odometry "${_tiny}/survey" --from-odometry "${_tiny}/no_such.tum" --adjusted "${_tiny}/x.tum")
+set_tests_properties(odometry_cli_from_odometry_missing PROPERTIES WILL_FAIL TRUE FIXTURES_REQUIRED odometry_regression)
 
 # rivermap-register on sweeps of the regression pass: a sweep against itself from a 0.3 m, 2 deg guess comes
 # back to identity; a missing file is named in the error.

@@ -379,11 +379,15 @@ RelocalizationResult Relocalizer::relocalize(const RelocalizationRequest& reques
                   format("ambiguous: along (%.2f, %.2f) of the map a second minimum %.2f m from the answer costs only %.1f points' worth "
                          "more (min %.1f)",
                          weak.x(), weak.y(), std::abs(valley[3]), result.valley_second_gap, config_.ambiguity_margin));
-  if (result.evidence < config_.min_evidence)
+  if (result.evidence < config_.min_evidence) {
+    // The valley is flat along `weak` although the normal equations may still look confident there: the answer
+    // must carry no information along it, or a boat would take the along-bank position for a measurement.
+    result.covariance.topLeftCorner<3, 3>() += config_.undetermined_sigma_m * config_.undetermined_sigma_m * weak.normalized() * weak.normalized().transpose();
     return finish(RelocalizationStatus::kDegenerate,
                   format("degenerate: along (%.2f, %.2f) of the map the cost rises by only %.1f points' worth within %.2f m "
                          "(min %.1f): the scan does not fix that direction",
                          weak.x(), weak.y(), result.evidence, config_.valley.evidence_offset_m, config_.min_evidence));
+  }
   std::string wide;
   for (int a = 0; a < 6; ++a) {
     const double s = std::sqrt(result.covariance(a, a)), limit = config_.max_sigma[static_cast<std::size_t>(a)];

@@ -58,6 +58,8 @@ struct RelocalizerConfig {
   ValleyConfig valley;
   std::size_t profile_points = 1000;
   double min_evidence = 10.0;
+  /// An answer refused for too little evidence along the weakest direction reports this sigma along it [m].
+  double undetermined_sigma_m = 5.0;
 
   // Acceptance.
   double min_overlap = 0.20;            ///< coarse score (mean likelihood) below this: no_map

@@ -3,6 +3,8 @@
 // points, a prior without a usable covariance or at the wrong height).
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -90,6 +92,9 @@ TEST_F(relocalization_synthetic, RecoversThePoseFromBothPriorClasses) {
         EXPECT_GE(result.timings.total_ms, result.timings.coarse_ms + result.timings.fine_ms - 1e-6);
         if (result.status != RelocalizationStatus::kOk) {
           EXPECT_EQ(result.status, RelocalizationStatus::kDegenerate) << "x " << x << " heading " << heading << ": " << result.reason;
+          // Degenerate: some horizontal direction is left to the boat (sigma of metres along it).
+          const Eigen::Matrix2d horizontal = result.covariance.topLeftCorner<2, 2>();
+          EXPECT_GT(std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(horizontal).eigenvalues().maxCoeff()), 1.0) << result.reason;
           continue;
         }
         ++ok;
@@ -127,6 +132,10 @@ TEST_F(relocalization_synthetic, AMonotonousCorridorIsNeverOk) {
                                                        covariance(distance / 3, yaw / 3), 300 + k));
     EXPECT_NE(result.status, RelocalizationStatus::kOk) << "case " << k << ": " << result.reason;
     EXPECT_TRUE(result.status == RelocalizationStatus::kDegenerate || result.status == RelocalizationStatus::kFailed) << result.reason;
+    // A degenerate answer carries no information along the corridor (map x): the boat keeps its own there.
+    if (result.status == RelocalizationStatus::kDegenerate) {
+      EXPECT_GT(std::sqrt(result.covariance(0, 0)), 1.0) << "case " << k << ": " << result.reason;
+    }
   }
 }
 

@@ -71,6 +71,10 @@ FrameEstimate LidarOdometry::match(const io::LidarCloud& cloud, double stamp_s, 
   return estimate;
 }
 
+void LidarOdometry::shiftMotionHistory(const Eigen::Isometry3d& T_new_old) {
+  for (auto& [stamp_s, T] : last_two_) T = T_new_old * T;
+}
+
 void LidarOdometry::integrate(double stamp_s, const Eigen::Isometry3d& T_map_lidar, FrameEstimate* timing) {
   const auto start = Clock::now();
   to_insert_.clear();

@@ -46,6 +46,9 @@ class LidarOdometry {
   FrameEstimate match(const io::LidarCloud& cloud, double stamp_s, const std::optional<Eigen::Isometry3d>& prior = std::nullopt);
   void integrate(double stamp_s, const Eigen::Isometry3d& T_map_lidar, FrameEstimate* timing = nullptr);
 
+  /// Moves the motion model's recent poses by `T_new_old` (T_new_old * pose): the pose was just corrected by
+  /// that much from outside, and the velocity must not take the correction for motion.
+  void shiftMotionHistory(const Eigen::Isometry3d& T_new_old);
   const registration::LocalMap& map() const { return map_; }
   /// The deskewed sweep of the last call, sensor frame at its first firing.
   const std::vector<Eigen::Vector3d>& lastDeskewed() const { return deskewed_; }

@@ -47,7 +47,7 @@ OnlineLocalizer::OnlineLocalizer(const dataset::PassDataset& pass, const OnlineL
   }
   // The odom frame starts as the map frame; corrections and GNSS after a gap move it.
   odometry_.reset(start_pose, motion);
-  if (first_frame_ < frames.size()) reanchoring_.start(frames[first_frame_].stamp_s);
+  if (first_frame_ < frames.size()) reanchoring_.start(frames[first_frame_].stamp_s, start_pose.translation());
 }
 
 OnlineStep OnlineLocalizer::step(const io::LidarCloud& cloud, double stamp_s) {

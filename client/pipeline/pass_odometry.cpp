@@ -1,5 +1,7 @@
 #include "client/pipeline/pass_odometry.hpp"
 
+#include <algorithm>
+
 #include "client/positioning/gnss_reanchoring.hpp"
 #include "client/positioning/gnss_seed.hpp"
 #include "shared/core/input_error.hpp"
@@ -41,13 +43,31 @@ std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry
   if (fix_map && use != positioning::FixUse::kReanchor) {
     prior = *previous_odom;
     prior->translation() = T_map_odom.inverse() * *fix_map;
-    if (use == positioning::FixUse::kSeed) reanchoring.seeded(stamp_s);
+    if (use == positioning::FixUse::kSeed) reanchoring.seeded(stamp_s, prior->translation());
   }
   log.seeded_by_gnss = prior.has_value();
   log.estimate = odometry.match(cloud, stamp_s, prior);  // on the motion model unless seeded
   decided_odom = log.estimate.T_map_lidar;
   if (prior && use == positioning::FixUse::kSeed)
     decided_odom.translation() += config.gnss_blend * (prior->translation() - decided_odom.translation());
+  if (!fix_map && config.mode == Mode::kGnssSlam && previous_odom && config.float_guard_m > 0.0) {
+    const Eigen::Isometry3d matched_map = T_map_odom * decided_odom;
+    const auto floating = positioning::lidarPositionFromFloat(gnss, stamp_s, matched_map.linear(), extrinsics);
+    const double since_fix_m = (decided_odom.translation() - reanchoring.lastFixOdomPosition()).head<2>().norm();
+    const double guard_m = std::max({config.float_guard_m, config.float_guard_sigmas * (floating ? floating->sigma_horizontal_m : 0.0),
+                                     config.float_guard_drift * since_fix_m});
+    if (floating && (matched_map.translation() - floating->p_map_lidar).head<2>().norm() > guard_m) {
+      Eigen::Isometry3d from_float = *previous_odom;
+      from_float.translation() = T_map_odom.inverse() * floating->p_map_lidar;
+      const Eigen::Isometry3d slipped = decided_odom;
+      log.estimate = odometry.match(cloud, stamp_s, from_float);
+      log.float_guarded = true;
+      decided_odom = log.estimate.T_map_lidar;
+      // The slip happened before this sweep as well: move the motion model with the correction, or its
+      // velocity would carry the jump into the next prediction.
+      odometry.shiftMotionHistory(decided_odom * slipped.inverse());
+    }
+  }
   if (!fix_map) return reanchoring.withoutFix(T_map_odom);
   if (use == positioning::FixUse::kReanchor) return reanchoring.reanchor(stamp_s, *fix_map, decided_odom.translation(), T_map_odom);
   if (use == positioning::FixUse::kSettle) return reanchoring.settle(stamp_s, *fix_map, decided_odom.translation(), T_map_odom);
@@ -119,7 +139,7 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
   // gap (positioning/gnss_reanchoring), so the map stays one rigid frame and the increments stay clean.
   Eigen::Isometry3d T_map_odom = Eigen::Isometry3d::Identity();
   positioning::GnssReanchoring reanchoring(config.reanchor);
-  if (first < end) reanchoring.start(frames[first].stamp_s);
+  if (first < end) reanchoring.start(frames[first].stamp_s, start_pose.translation());
   std::optional<Eigen::Isometry3d> previous;  // T_odom_lidar of the last sweep
   for (std::size_t i = first; i < end; ++i) {
     const double stamp_s = frames[i].stamp_s;

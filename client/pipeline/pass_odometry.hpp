@@ -27,6 +27,13 @@ struct PassOdometryConfig {
   /// (0.3 at 10 Hz: a time constant of ~0.3 s). The sweep enters the local map at the blended pose, so the
   /// map stays georeferenced instead of carrying the odometry's drift into the open sky.
   double gnss_blend = 0.3;
+  /// GNSS/SLAM without FIX but with RTK FLOAT: a match farther from the FLOAT position than float_guard_m,
+  /// float_guard_sigmas FLOAT sigmas and float_guard_drift of the distance since the last FIX (the
+  /// odometry's honest drift, 0.4-0.7 % under the expressway) has slipped: along a monotonous bank the
+  /// odometry can run metres away in seconds. The sweep is matched again from the FLOAT position. 0: off.
+  double float_guard_m = 1.5;
+  double float_guard_sigmas = 4.0;
+  double float_guard_drift = 0.015;
   /// GNSS/SLAM: when FIX comes back after a gap, the odom frame is moved onto it instead of the sweeps.
   positioning::ReanchorSettings reanchor;
   std::size_t first_frame = 0, max_frames = 0;  ///< 0: to the end
@@ -35,6 +42,7 @@ struct PassOdometryConfig {
 struct FrameLog {
   double stamp_s = 0.0;
   bool seeded_by_gnss = false;
+  bool float_guarded = false;  ///< matched again from the FLOAT position (the first match had slipped)
   odometry::FrameEstimate estimate;
 };
 

@@ -14,6 +14,7 @@ Eigen::Isometry3d GnssReanchoring::reanchor(double stamp_s, const Eigen::Vector3
   Eigen::Isometry3d out = T_map_odom;
   out.translation().head<2>() += (p_map_lidar - T_map_odom * p_odom_lidar).head<2>();
   last_fix_s_ = stamp_s;
+  last_fix_odom_ = p_odom_lidar;
   settling_ = true;
   track_.clear();
   track_.push_back({p_map_lidar.head<2>(), p_odom_lidar.head<2>()});
@@ -26,6 +27,7 @@ std::optional<Eigen::Isometry3d> GnssReanchoring::settle(double stamp_s, const E
                                                          const Eigen::Vector3d& p_odom_lidar,
                                                          const Eigen::Isometry3d& T_map_odom) {
   last_fix_s_ = stamp_s;
+  last_fix_odom_ = p_odom_lidar;
   track_length_m_ += (p_map_lidar.head<2>() - track_.back().map).norm();
   track_.push_back({p_map_lidar.head<2>(), p_odom_lidar.head<2>()});
   if (track_length_m_ < settings_.settle_baseline_m && stamp_s - settle_start_s_ < settings_.max_settle_s) return std::nullopt;

@@ -32,8 +32,12 @@ class GnssReanchoring {
  public:
   explicit GnssReanchoring(const ReanchorSettings& settings = {}) : settings_(settings) {}
 
-  /// The odometry starts at a FIX pose (position and baseline heading) at `stamp_s`: seeding from there.
-  void start(double stamp_s) { last_fix_s_ = stamp_s; }
+  /// The odometry starts at a FIX pose (position and baseline heading) at `stamp_s`, odom position
+  /// `p_odom_lidar`: seeding from there.
+  void start(double stamp_s, const Eigen::Vector3d& p_odom_lidar) {
+    last_fix_s_ = stamp_s;
+    last_fix_odom_ = p_odom_lidar;
+  }
   /// What a sweep at `stamp_s` with a FIX-derived position does with it.
   FixUse use(double stamp_s) const;
 
@@ -44,8 +48,14 @@ class GnssReanchoring {
   /// kSettle: collects the pair; returns the fitted T_map_odom (x, y, yaw) once the track has settled.
   std::optional<Eigen::Isometry3d> settle(double stamp_s, const Eigen::Vector3d& p_map_lidar,
                                           const Eigen::Vector3d& p_odom_lidar, const Eigen::Isometry3d& T_map_odom);
-  /// kSeed: the sweep was seeded.
-  void seeded(double stamp_s) { last_fix_s_ = stamp_s; }
+  /// kSeed: the sweep was seeded; it was decided at `p_odom_lidar`.
+  void seeded(double stamp_s, const Eigen::Vector3d& p_odom_lidar) {
+    last_fix_s_ = stamp_s;
+    last_fix_odom_ = p_odom_lidar;
+  }
+  /// Where (odom frame) the last sweep with a FIX was decided: the odometry's drift since grows with the
+  /// distance from there.
+  const Eigen::Vector3d& lastFixOdomPosition() const { return last_fix_odom_; }
   /// A sweep without FIX: ends a settling track, fitted if it spans min_baseline_m.
   std::optional<Eigen::Isometry3d> withoutFix(const Eigen::Isometry3d& T_map_odom);
 
@@ -57,6 +67,7 @@ class GnssReanchoring {
 
   ReanchorSettings settings_;
   double last_fix_s_ = -1e300;
+  Eigen::Vector3d last_fix_odom_ = Eigen::Vector3d::Zero();
   bool settling_ = false;
   std::vector<Pair> track_;  ///< since the last re-anchor (cleared, not freed: no allocation once grown)
   double track_length_m_ = 0.0;  ///< of the FIX track [m]

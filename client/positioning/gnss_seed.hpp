@@ -21,6 +21,17 @@ std::optional<Eigen::Vector3d> lidarPositionFromFix(const std::vector<GnssObserv
                                                     const Eigen::Matrix3d& R_map_lidar, const Extrinsics& extrinsics,
                                                     const SeedSettings& settings = {});
 
+/// A LiDAR position from RTK FLOAT (or FIX) epochs bracketing `stamp_s`, with the larger of their horizontal
+/// sigmas; nullopt unless both epochs are FLOAT or FIX and at least one is FLOAT. For bounding the odometry
+/// where no FIX seeds it, never for seeding (FLOAT errs by decimetres, correlated over seconds).
+struct FloatPosition {
+  Eigen::Vector3d p_map_lidar = Eigen::Vector3d::Zero();
+  double sigma_horizontal_m = 0.0;
+};
+std::optional<FloatPosition> lidarPositionFromFloat(const std::vector<GnssObservation>& observations, double stamp_s,
+                                                    const Eigen::Matrix3d& R_map_lidar, const Extrinsics& extrinsics,
+                                                    const SeedSettings& settings = {});
+
 /// T_map_lidar at the first FIX epoch at or after `not_before_s` whose baseline heading is valid (moving,
 /// not turning on the spot), level (roll = pitch = 0); nullopt when there is no such epoch. `stamp_s`
 /// receives its time.

@@ -36,7 +36,7 @@ struct Exit {
 TEST(positioning_reanchoring, FirstFixMovesTheFrameThenTheSettledTrackGivesTheYaw) {
   Exit exit;
   GnssReanchoring r;
-  r.start(0.0);
+  r.start(0.0, Eigen::Vector3d::Zero());
   EXPECT_EQ(r.use(0.1), FixUse::kSeed);
   EXPECT_EQ(r.use(5.0), FixUse::kReanchor);  // FIX back after 4.9 s
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -63,7 +63,7 @@ TEST(positioning_reanchoring, FirstFixMovesTheFrameThenTheSettledTrackGivesTheYa
 TEST(positioning_reanchoring, AFixRunEndingWhileSettlingIsFittedIfLongEnough) {
   Exit exit;
   GnssReanchoring r;
-  r.start(0.0);
+  r.start(0.0, Eigen::Vector3d::Zero());
   Eigen::Isometry3d T = r.reanchor(5.0, exit.fixAt(5.0), exit.odomAt(5.0), Eigen::Isometry3d::Identity());
   for (double t = 5.1; t < 7.55; t += 0.1) ASSERT_FALSE(r.settle(t, exit.fixAt(t), exit.odomAt(t), T));  // 6.2 m
   const auto fitted = r.withoutFix(T);  // the next sweep has no FIX (a short cover)
@@ -75,13 +75,13 @@ TEST(positioning_reanchoring, AFixRunEndingWhileSettlingIsFittedIfLongEnough) {
 TEST(positioning_reanchoring, ATrackTooShortForAYawKeepsTheTranslation) {
   Exit exit;
   GnssReanchoring r;
-  r.start(0.0);
+  r.start(0.0, Eigen::Vector3d::Zero());
   const Eigen::Isometry3d T = r.reanchor(5.0, exit.fixAt(5.0), exit.odomAt(5.0), Eigen::Isometry3d::Identity());
   for (double t = 5.1; t < 6.05; t += 0.1) ASSERT_FALSE(r.settle(t, exit.fixAt(t), exit.odomAt(t), T));  // 2.5 m
   EXPECT_FALSE(r.withoutFix(T).has_value());
   // A boat holding station after the gap: the time cap ends the settling without a yaw.
   GnssReanchoring still;
-  still.start(0.0);
+  still.start(0.0, Eigen::Vector3d::Zero());
   const Eigen::Isometry3d T2 = still.reanchor(5.0, exit.mapAt(5.0), exit.odomAt(5.0), Eigen::Isometry3d::Identity());
   std::optional<Eigen::Isometry3d> fitted;
   double t = 5.1;
@@ -93,10 +93,10 @@ TEST(positioning_reanchoring, ATrackTooShortForAYawKeepsTheTranslation) {
 
 TEST(positioning_reanchoring, ShortGapsKeepSeeding) {
   GnssReanchoring r;
-  r.start(0.0);
+  r.start(0.0, Eigen::Vector3d::Zero());
   for (double t = 0.1; t < 3.0; t += 0.1) {
     ASSERT_EQ(r.use(t), FixUse::kSeed);
-    r.seeded(t);
+    r.seeded(t, Eigen::Vector3d::Zero());
   }
   EXPECT_EQ(r.use(3.9), FixUse::kSeed);     // 0.9 s without FIX
   EXPECT_EQ(r.use(4.05), FixUse::kReanchor);  // 1.05 s

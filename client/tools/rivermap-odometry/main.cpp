@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   app.add_option("--first", config.first_frame, "first frame index");
   app.add_option("--frames", config.max_frames, "number of frames (0: all)");
   app.add_option("--points", config.odometry.preprocess.max_sampled_points, "points sampled per sweep")->capture_default_str();
-  app.add_option("--sampling-seed", config.odometry.preprocess.sampling_seed, "seed of the uniform sampling (to measure the spread of results)");
+  app.add_option("--sampling-seed", config.odometry.preprocess.sampling_seed, "seed of the uniform sampling (to measure the spread of results; 0 is the same as 1)");
   app.add_flag("--height-band", band, "match only points within -0.5..0.5 m of the sensor (the paper's band)");
   app.add_flag("--no-remap", no_remap, "do not hold degenerate directions at the prior");
   app.add_flag("!--no-level", level, "no water-level prior (height and tilt of a floating boat)");

@@ -58,6 +58,7 @@ OnlineStep OnlineLocalizer::step(const io::LidarCloud& cloud, double stamp_s) {
   const auto reanchored = gnssSlamSweep(odometry_, reanchoring_, gnss_, extrinsics_, config_.pass, cloud, stamp_s,
                                         previous_odom_, corrector_.T_map_odom(), log, decided);
   out.seeded_by_gnss = log.seeded_by_gnss;
+  out.float_guarded = log.float_guarded;
   out.estimate = log.estimate;
   odometry_.integrate(stamp_s, decided, &out.estimate);
   corrector_.addOdometry(stamp_s, decided);

@@ -23,6 +23,7 @@ struct OnlineStep {
   double stamp_s = 0.0;
   Eigen::Isometry3d T_map_lidar = Eigen::Isometry3d::Identity();
   bool seeded_by_gnss = false;
+  bool float_guarded = false;  ///< matched again from the RTK FLOAT position (pass_odometry's FLOAT guard)
   odometry::FrameEstimate estimate;
 };
 

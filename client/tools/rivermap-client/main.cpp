@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -126,6 +127,10 @@ int main(int argc, char** argv) {
     const std::size_t end = frames ? std::min(sweeps.size(), begin + frames) : sweeps.size();
     rivermap::Trajectory trajectory;
     trajectory.reserve(end - begin);
+    // Per sweep: how it was placed and where the odom frame sat in the map (for replaying a run afterwards).
+    rivermap::io::AtomicFile sweep_log(out + ".sweeps.csv");
+    sweep_log.stream() << "stamp_s,mode,x_m,y_m,z_m,yaw_deg,map_from_odom_x_m,map_from_odom_y_m,map_from_odom_yaw_deg,"
+                          "inliers,rmse_m\n";
     rivermap::io::AtomicFile log(log_path);
     log.stream() << "request_id,scan_stamp_s,latency_ms,server_ms,status,verdict,mahalanobis2,fitness_m,inlier_ratio,"
                     "correction_m,received_s,x_m,y_m,z_m,yaw_deg,reason\n";
@@ -151,6 +156,18 @@ int main(int argc, char** argv) {
       pass.loadFrame(config.pass.lidar, i, cloud);
       const auto step = localizer.step(cloud, sweeps[i].stamp_s);
       trajectory.push_back({step.stamp_s, step.T_map_lidar});
+      {
+        const Eigen::Isometry3d& T_map_odom = localizer.corrector().T_map_odom();
+        char line[256];
+        std::snprintf(line, sizeof(line), "%.6f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%.4f\n", step.stamp_s,
+                      step.seeded_by_gnss ? "gnss" : step.float_guarded ? "float" : "odometry", step.T_map_lidar.translation().x(),
+                      step.T_map_lidar.translation().y(), step.T_map_lidar.translation().z(),
+                      std::atan2(step.T_map_lidar.linear()(1, 0), step.T_map_lidar.linear()(0, 0)) * 180.0 / M_PI,
+                      T_map_odom.translation().x(), T_map_odom.translation().y(),
+                      std::atan2(T_map_odom.linear()(1, 0), T_map_odom.linear()(0, 0)) * 180.0 / M_PI,
+                      step.estimate.icp.inliers, step.estimate.icp.rmse_m);
+        sweep_log.stream() << line;
+      }
       matching_ms += step.estimate.preprocess_ms + step.estimate.register_ms + step.estimate.map_ms;
 
       if ((i - begin) % every == 0) {
@@ -245,6 +262,7 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     log.commit();
+    sweep_log.commit();
     rivermap::io::writeTum(out, trajectory);
 
     std::printf("boat %s: %zu sweeps, %zu uploads (%zu refused by DDS), %.0f bytes per upload\n", boat_id.c_str(),

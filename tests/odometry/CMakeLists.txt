@@ -48,9 +48,10 @@ foreach(trajectory adjusted paper)
   set_tests_properties(odometry_regression_tiny_eval_${trajectory} PROPERTIES
     FIXTURES_REQUIRED odometry_regression_run FIXTURES_SETUP odometry_regression_${trajectory})
 endforeach()
+set(_adjusted_gates "all:horizontal:1.3;short_cover:horizontal:0.12;long_cover:horizontal:0.25;all:vertical:0.10")
 add_test(NAME odometry_regression_tiny_adjusted
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/adjusted.json
-          "-DCHECKS=all:horizontal:1.3;short_cover:horizontal:0.12;long_cover:horizontal:0.25;all:vertical:0.10"
+          "-DCHECKS=${_adjusted_gates}"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_tiny_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_adjusted)
 add_test(NAME odometry_regression_tiny_paper
@@ -70,7 +71,7 @@ set_tests_properties(odometry_cli_from_odometry_eval PROPERTIES FIXTURES_REQUIRE
   FIXTURES_SETUP odometry_from_odometry_eval)
 add_test(NAME odometry_cli_from_odometry_gates
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/adjusted_again.json
-          "-DCHECKS=all:horizontal:1.3;short_cover:horizontal:0.12;long_cover:horizontal:0.25;all:vertical:0.10"
+          "-DCHECKS=${_adjusted_gates}"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_cli_from_odometry_gates PROPERTIES FIXTURES_REQUIRED odometry_from_odometry_eval)
 add_test(NAME odometry_cli_from_odometry_missing

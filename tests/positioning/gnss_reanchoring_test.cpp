@@ -7,6 +7,7 @@
 #include <random>
 
 #include "client/positioning/gnss_reanchoring.hpp"
+#include "client/positioning/pose_track.hpp"
 
 namespace rivermap::positioning {
 namespace {
@@ -17,8 +18,6 @@ Eigen::Isometry3d rigid(double x, double y, double yaw_rad) {
   T.translation() << x, y, 0.0;
   return T;
 }
-
-double yawOf(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
 
 // The boat leaves a cover at 2.5 m/s on a gentle arc, 10 Hz sweeps, FIX noise 2 cm.
 struct Exit {
@@ -43,7 +42,7 @@ TEST(positioning_reanchoring, FirstFixMovesTheFrameThenTheSettledTrackGivesTheYa
   T = r.reanchor(5.0, exit.fixAt(5.0), exit.odomAt(5.0), T);
   // x and y land on the FIX there; the yaw is still the odometry's.
   EXPECT_LT(((T * exit.odomAt(5.0)) - exit.mapAt(5.0)).head<2>().norm(), 0.05);
-  EXPECT_DOUBLE_EQ(yawOf(T), 0.0);
+  EXPECT_DOUBLE_EQ(yawOf(T.linear()), 0.0);
   int settling = 0;
   std::optional<Eigen::Isometry3d> fitted;
   for (double t = 5.1; t < 20.0 && !fitted; t += 0.1) {
@@ -55,7 +54,7 @@ TEST(positioning_reanchoring, FirstFixMovesTheFrameThenTheSettledTrackGivesTheYa
   // 8 m of FIX track at 2.5 m/s (noise lengthens it a little): about 32 sweeps.
   EXPECT_GE(settling, 25);
   EXPECT_LE(settling, 33);
-  EXPECT_NEAR(yawOf(*fitted), 0.014, 0.004);  // 0.23 deg from an 8 m track with 2 cm noise
+  EXPECT_NEAR(yawOf(fitted->linear()), 0.014, 0.004);  // 0.23 deg from an 8 m track with 2 cm noise
   EXPECT_LT(((*fitted * exit.odomAt(20.0)) - exit.mapAt(20.0)).head<2>().norm(), 0.05);
   EXPECT_EQ(r.use(9.0), FixUse::kSeed);
 }
@@ -68,7 +67,7 @@ TEST(positioning_reanchoring, AFixRunEndingWhileSettlingIsFittedIfLongEnough) {
   for (double t = 5.1; t < 7.55; t += 0.1) ASSERT_FALSE(r.settle(t, exit.fixAt(t), exit.odomAt(t), T));  // 6.2 m
   const auto fitted = r.withoutFix(T);  // the next sweep has no FIX (a short cover)
   ASSERT_TRUE(fitted.has_value());
-  EXPECT_NEAR(yawOf(*fitted), 0.014, 0.005);
+  EXPECT_NEAR(yawOf(fitted->linear()), 0.014, 0.005);
   EXPECT_FALSE(r.withoutFix(*fitted).has_value());  // once
 }
 

@@ -162,9 +162,9 @@ int main(int argc, char** argv) {
         std::snprintf(line, sizeof(line), "%.6f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%.4f\n", step.stamp_s,
                       step.seeded_by_gnss ? "gnss" : step.float_guarded ? "float" : "odometry", step.T_map_lidar.translation().x(),
                       step.T_map_lidar.translation().y(), step.T_map_lidar.translation().z(),
-                      std::atan2(step.T_map_lidar.linear()(1, 0), step.T_map_lidar.linear()(0, 0)) * 180.0 / M_PI,
+                      rivermap::positioning::yawOf(step.T_map_lidar.linear()) * 180.0 / M_PI,
                       T_map_odom.translation().x(), T_map_odom.translation().y(),
-                      std::atan2(T_map_odom.linear()(1, 0), T_map_odom.linear()(0, 0)) * 180.0 / M_PI,
+                      rivermap::positioning::yawOf(T_map_odom.linear()) * 180.0 / M_PI,
                       step.estimate.icp.inliers, step.estimate.icp.rmse_m);
         sweep_log.stream() << line;
       }

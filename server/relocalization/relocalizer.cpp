@@ -374,20 +374,22 @@ RelocalizationResult Relocalizer::relocalize(const RelocalizationRequest& reques
                   format("poor match: inlier ratio %.2f (min %.2f), fitness %.3f m (max %.3f) within %.2f m", result.inlier_ratio,
                          config_.min_inlier_ratio, e.fitness_m, config_.max_fitness_m, config_.inlier_distance_m));
   const Eigen::Vector3d weak = T.linear() * weakestDirection(best).head<3>();
-  if (result.valley_second_gap < config_.ambiguity_margin)
-    return finish(RelocalizationStatus::kFailed,
-                  format("ambiguous: along (%.2f, %.2f) of the map a second minimum %.2f m from the answer costs only %.1f points' worth "
-                         "more (min %.1f)",
-                         weak.x(), weak.y(), std::abs(valley[3]), result.valley_second_gap, config_.ambiguity_margin));
   if (result.evidence < config_.min_evidence) {
-    // The valley is flat along `weak` although the normal equations may still look confident there: the answer
-    // must carry no information along it, or a boat would take the along-bank position for a measurement.
+    // Checked before ambiguity: in a flat valley a "second minimum" is noise, and the answer is still right
+    // across it. The valley is flat along `weak` although the normal equations may still look confident
+    // there: the answer must carry no information along it, or a boat would take the along-bank position
+    // for a measurement.
     result.covariance.topLeftCorner<3, 3>() += config_.undetermined_sigma_m * config_.undetermined_sigma_m * weak.normalized() * weak.normalized().transpose();
     return finish(RelocalizationStatus::kDegenerate,
                   format("degenerate: along (%.2f, %.2f) of the map the cost rises by only %.1f points' worth within %.2f m "
                          "(min %.1f): the scan does not fix that direction",
                          weak.x(), weak.y(), result.evidence, config_.valley.evidence_offset_m, config_.min_evidence));
   }
+  if (result.valley_second_gap < config_.ambiguity_margin)
+    return finish(RelocalizationStatus::kFailed,
+                  format("ambiguous: along (%.2f, %.2f) of the map a second minimum %.2f m from the answer costs only %.1f points' worth "
+                         "more (min %.1f)",
+                         weak.x(), weak.y(), std::abs(valley[3]), result.valley_second_gap, config_.ambiguity_margin));
   std::string wide;
   for (int a = 0; a < 6; ++a) {
     const double s = std::sqrt(result.covariance(a, a)), limit = config_.max_sigma[static_cast<std::size_t>(a)];

@@ -139,6 +139,25 @@ TEST_F(relocalization_synthetic, AMonotonousCorridorIsNeverOk) {
   }
 }
 
+// The same corridor from a prior good enough to skip the coarse search: the fine stage converges, the
+// answer is right across the corridor and says so, and along it carries metres of sigma (not the normal
+// equations' confident centimetres), so the boat keeps its own along-bank position.
+TEST_F(relocalization_synthetic, ACorridorFromAGoodPriorIsDegenerateAlongIt) {
+  Relocalizer relocalizer(*corridor_tiles_, RelocalizerConfig{});
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Isometry3d truth = test::pose(45.0 + 20.0 * k, 25.0, 2.0, 0, 0, (k % 2 ? 180.0 : 0.0) * kDeg);
+    Eigen::Isometry3d prior = truth;
+    prior.translation() += Eigen::Vector3d(0.04, -0.04, 0.0);
+    const auto result = relocalizer.relocalize(request(*corridor_, truth, prior, covariance(0.05, 0.2 * kDeg), 400 + k));
+    ASSERT_EQ(result.status, RelocalizationStatus::kDegenerate) << "case " << k << ": " << result.reason;
+    EXPECT_FALSE(result.coarse_used) << result.reason;
+    EXPECT_CONTAINS(result.reason, "degenerate");
+    EXPECT_GT(std::sqrt(result.covariance(0, 0)), 1.0) << "case " << k << ": " << result.reason;
+    EXPECT_LT(std::sqrt(result.covariance(1, 1)), 0.1) << "case " << k << ": across the corridor the scan sees the walls";
+    EXPECT_LT(std::abs(result.T_map_sensor.translation().y() - truth.translation().y()), 0.03) << result.reason;
+  }
+}
+
 TEST_F(relocalization_synthetic, FarFromEveryTileIsNoMap) {
   Relocalizer relocalizer(*tiles_, RelocalizerConfig{});
   const Eigen::Isometry3d truth = test::pose(60.0, 25.0, 2.0, 0, 0, 0);

@@ -1,5 +1,6 @@
 #include "client/odometry/lidar_odometry.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace rivermap::odometry {
@@ -21,20 +22,22 @@ Eigen::Isometry3d scaleMotion(const Eigen::Isometry3d& T, double fraction) {
 }  // namespace
 
 LidarOdometry::LidarOdometry(const OdometryConfig& config)
-    : config_(config), preprocessor_(config.preprocess), icp_(config.icp), map_(config.map) {}
+    : config_(config), preprocessor_(config.preprocess), icp_(config.icp), map_(config.map) {
+  recent_.reserve(static_cast<std::size_t>(std::max(config_.motion_window_sweeps, 2)) + 1);
+}
 
 void LidarOdometry::reset(const Eigen::Isometry3d& T_map_lidar, const Eigen::Isometry3d& motion_per_sweep) {
   map_.clear();
-  last_two_.clear();
+  recent_.clear();
   start_pose_ = T_map_lidar;
   seed_motion_ = motion_per_sweep;
 }
 
 Eigen::Isometry3d LidarOdometry::predict(double stamp_s) const {
-  if (last_two_.empty()) return start_pose_;
-  if (last_two_.size() == 1) return last_two_.back().second * seed_motion_;
-  const auto& [t0, T0] = last_two_[0];
-  const auto& [t1, T1] = last_two_[1];
+  if (recent_.empty()) return start_pose_;
+  if (recent_.size() == 1) return recent_.back().second * seed_motion_;
+  const auto& [t0, T0] = recent_.front();
+  const auto& [t1, T1] = recent_.back();
   const double dt = t1 - t0;
   if (dt <= 0.0) return T1;
   return T1 * scaleMotion(T0.inverse() * T1, (stamp_s - t1) / dt);
@@ -49,11 +52,11 @@ FrameEstimate LidarOdometry::process(const io::LidarCloud& cloud, double stamp_s
 FrameEstimate LidarOdometry::match(const io::LidarCloud& cloud, double stamp_s, const std::optional<Eigen::Isometry3d>& prior) {
   FrameEstimate estimate;
   estimate.stamp_s = stamp_s;
-  // Motion during this sweep from the last frame-to-frame motion (constant velocity).
+  // Motion during this sweep from the mean motion over the window (constant velocity).
   Eigen::Isometry3d motion_over_sweep = seed_motion_;
-  if (last_two_.size() == 2 && last_two_[1].first > last_two_[0].first)
-    motion_over_sweep = scaleMotion(last_two_[0].second.inverse() * last_two_[1].second,
-                                    config_.sweep_duration_s / (last_two_[1].first - last_two_[0].first));
+  if (recent_.size() >= 2 && recent_.back().first > recent_.front().first)
+    motion_over_sweep = scaleMotion(recent_.front().second.inverse() * recent_.back().second,
+                                    config_.sweep_duration_s / (recent_.back().first - recent_.front().first));
   auto start = Clock::now();
   estimate.preprocess = preprocessor_.process(cloud, motion_over_sweep, config_.sweep_duration_s, deskewed_, sampled_);
   estimate.preprocess_ms = msSince(start);
@@ -72,7 +75,7 @@ FrameEstimate LidarOdometry::match(const io::LidarCloud& cloud, double stamp_s, 
 }
 
 void LidarOdometry::shiftMotionHistory(const Eigen::Isometry3d& T_new_old) {
-  for (auto& [stamp_s, T] : last_two_) T = T_new_old * T;
+  for (auto& [stamp_s, T] : recent_) T = T_new_old * T;
 }
 
 void LidarOdometry::integrate(double stamp_s, const Eigen::Isometry3d& T_map_lidar, FrameEstimate* timing) {
@@ -85,8 +88,8 @@ void LidarOdometry::integrate(double stamp_s, const Eigen::Isometry3d& T_map_lid
     map_.removeFarFrom(T_map_lidar.translation());
     frames_since_prune_ = 0;
   }
-  if (last_two_.size() == 2) last_two_.erase(last_two_.begin());
-  last_two_.emplace_back(stamp_s, T_map_lidar);
+  if (recent_.size() >= static_cast<std::size_t>(std::max(config_.motion_window_sweeps, 2))) recent_.erase(recent_.begin());
+  recent_.emplace_back(stamp_s, T_map_lidar);
   if (timing) timing->map_ms = msSince(start);
 }
 

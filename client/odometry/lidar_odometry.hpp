@@ -1,7 +1,8 @@
 #pragma once
 // Scan-matching odometry at sensor rate: preprocess (deskew with the motion estimate, sample), match the
 // sweep against the local map with LMedS ICP, seeded by an absolute prior when one is given (GNSS FIX
-// through the lever arm) and by the constant-velocity motion model otherwise, then add it to the map.
+// through the lever arm) and by the constant-velocity motion model (the mean motion of the last second)
+// otherwise, then add it to the map.
 #include <Eigen/Geometry>
 #include <optional>
 #include <vector>
@@ -18,6 +19,11 @@ struct OdometryConfig {
   registration::LocalMapConfig map;
   registration::IcpConfig icp;
   double sweep_duration_s = 0.1;  ///< 10 Hz sensors
+  /// The constant-velocity motion model takes the mean motion over this many sweeps: from the last two
+  /// alone, a few centimetres of jitter in two poses (a FIX blend) become a velocity error of decimetres
+  /// per second, which a monotonous wall lets the boat keep for the whole stretch (demo survey, least
+  /// squares: 0.117 m overall with 2, 0.067 m with 10). One second: a boat's speed barely changes in it.
+  int motion_window_sweeps = 10;
 };
 
 struct FrameEstimate {
@@ -64,7 +70,7 @@ class LidarOdometry {
   Eigen::Isometry3d start_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d seed_motion_ = Eigen::Isometry3d::Identity();
   int frames_since_prune_ = 0;
-  std::vector<std::pair<double, Eigen::Isometry3d>> last_two_;  ///< the last two estimates, for the motion model
+  std::vector<std::pair<double, Eigen::Isometry3d>> recent_;  ///< the last estimates, for the motion model
 };
 
 }  // namespace rivermap::odometry

@@ -128,12 +128,13 @@ TEST(odometry_pipeline, EmptySweepContinuesOnTheMotionModel) {
   EXPECT_FALSE(gap.matched);
   EXPECT_EQ(gap.preprocess.input, 0u);
   EXPECT_TRUE(gap.T_map_lidar.isApprox(gap.initial_guess, 1e-12));
-  // The guess is the constant-velocity extrapolation of the two estimates before it.
-  const Eigen::Isometry3d& a = run.frames[kEmpty - 2].T_map_lidar;
-  const Eigen::Isometry3d& b = run.frames[kEmpty - 1].T_map_lidar;
-  const Eigen::Vector3d expected = b.translation() + (b.translation() - a.translation()) *
-                                                         ((gap.stamp_s - run.frames[kEmpty - 1].stamp_s) /
-                                                          (run.frames[kEmpty - 1].stamp_s - run.frames[kEmpty - 2].stamp_s));
+  // The guess is the constant-velocity extrapolation of the mean motion over the window before it.
+  const std::size_t window = static_cast<std::size_t>(odometryConfig().motion_window_sweeps);
+  const FrameEstimate& first = run.frames[kEmpty - window];
+  const FrameEstimate& last = run.frames[kEmpty - 1];
+  const Eigen::Vector3d expected = last.T_map_lidar.translation() +
+                                   (last.T_map_lidar.translation() - first.T_map_lidar.translation()) *
+                                       ((gap.stamp_s - last.stamp_s) / (last.stamp_s - first.stamp_s));
   EXPECT_LT((gap.T_map_lidar.translation() - expected).norm(), 0.01);
   EXPECT_LT(run.horizontal_error_m[kEmpty], run.horizontal_error_m[kEmpty - 1] + 0.05);
   EXPECT_TRUE(run.frames[kEmpty + 1].matched);

@@ -26,10 +26,10 @@ add_test(NAME odometry_cli_help COMMAND $<TARGET_FILE:rivermap-odometry> --help)
 set_tests_properties(odometry_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "gnss-slam.*conventional.*--paper.*--adjusted")
 
 # Regression gates on the tiny survey: the whole GNSS/SLAM chain (simulator -> odometry -> least squares and
-# the paper's offline method -> evaluation). Overall and open sky are chaotic in small changes (an odometry
-# slip in a FLOAT stretch along a monotonous bank: the sampling seed moves the adjusted overall ATE between
-# 0.09 and 0.90 m over five seeds), so that bound sits above the spread. The long cover no longer is (0.10 to
-# 0.19 m over the same seeds since the odom frame is re-anchored after covers): it is gated at 0.25 m.
+# the paper's offline method -> evaluation). Since the motion model averages the last second (2026-12-17)
+# the chain is no longer chaotic: over sampling seeds 1-4 the adjusted trajectory measured 0.095-0.107 m
+# overall, 0.105-0.111 m short cover, 0.069-0.078 m long cover, 0.061-0.081 m vertical; the paper's method
+# 0.070-0.135 / 0.062-0.104 / 0.037-0.044 m (before: 0.09-0.90 m overall). The bounds sit a margin above.
 # docs/odometry.md has the figures and the issue's targets.
 set(_tiny "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny")
 # Both passes: the service tests (tests/service) build a map from this survey and sail the navigation pass.
@@ -48,7 +48,7 @@ foreach(trajectory adjusted paper)
   set_tests_properties(odometry_regression_tiny_eval_${trajectory} PROPERTIES
     FIXTURES_REQUIRED odometry_regression_run FIXTURES_SETUP odometry_regression_${trajectory})
 endforeach()
-set(_adjusted_gates "all:horizontal:1.3;short_cover:horizontal:0.12;long_cover:horizontal:0.25;all:vertical:0.10")
+set(_adjusted_gates "all:horizontal:0.15;short_cover:horizontal:0.12;long_cover:horizontal:0.11;all:vertical:0.10")
 add_test(NAME odometry_regression_tiny_adjusted
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/adjusted.json
           "-DCHECKS=${_adjusted_gates}"
@@ -56,7 +56,7 @@ add_test(NAME odometry_regression_tiny_adjusted
 set_tests_properties(odometry_regression_tiny_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_adjusted)
 add_test(NAME odometry_regression_tiny_paper
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/paper.json
-          "-DCHECKS=all:horizontal:1.5;short_cover:horizontal:0.12;long_cover:horizontal:0.25;all:vertical:0.10"
+          "-DCHECKS=all:horizontal:0.18;short_cover:horizontal:0.12;long_cover:horizontal:0.07;all:vertical:0.11"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_tiny_paper PROPERTIES FIXTURES_REQUIRED odometry_regression_paper)
 # --from-odometry re-runs the adjustment from the written odom-frame poses (TUM precision): the same gates hold.

@@ -90,9 +90,11 @@ TEST(odometry_pipeline, FinalHorizontalErrorAfterFifteenSecondsIsBounded) {
   std::printf("[ pipeline ] clean: %.1f m travelled, final horizontal error %.3f m, max %.3f m\n", travelled(),
               run.final_error_m, run.max_error_m);
   EXPECT_GT(travelled(), 30.0);
-  // Measured 0.42 m final, 0.66 m max over 39.6 m (conventional SLAM, library defaults): drift, bounded at ~2 %.
-  EXPECT_LT(run.final_error_m, 0.80);
-  EXPECT_LT(run.max_error_m, 1.20);
+  // Measured 0.73 m final, 0.93 m max over 39.6 m (conventional SLAM, library defaults: point-to-point, no
+  // level prior): drift, bounded at ~2.5 %. With the motion model on the last two sweeps it was 0.42 / 0.66 m
+  // here, but far worse on the demo passes (docs/odometry.md); this one 15 s stretch is chaotic.
+  EXPECT_LT(run.final_error_m, 1.00);
+  EXPECT_LT(run.max_error_m, 1.30);
   std::size_t matched = 0;
   for (std::size_t i = 1; i < run.frames.size(); ++i) matched += run.frames[i].matched ? 1 : 0;
   EXPECT_EQ(matched, run.frames.size() - 1);  // every sweep after the first is matched
@@ -113,8 +115,8 @@ TEST(odometry_pipeline, FivePercentSpikeNoiseKeepsTheErrorBounded) {
   });
   std::printf("[ pipeline ] 5%% spikes: final horizontal error %.3f m, max %.3f m (clean %.3f m)\n", run.final_error_m,
               run.max_error_m, cleanRun().final_error_m);
-  // Measured 0.24 m final, 1.0 m max.
-  EXPECT_LT(run.final_error_m, 1.0);
+  // Measured 0.86 m final, 1.09 m max (clean 0.73 m).
+  EXPECT_LT(run.final_error_m, 1.2);
   EXPECT_LT(run.max_error_m, 1.5);
 }
 
@@ -141,7 +143,7 @@ TEST(odometry_pipeline, EmptySweepContinuesOnTheMotionModel) {
   EXPECT_EQ(run.frames.size(), pass.truth.size());
   std::printf("[ pipeline ] empty sweep %zu: error there %.3f m, final %.3f m (clean %.3f m)\n", kEmpty,
               run.horizontal_error_m[kEmpty], run.final_error_m, cleanRun().final_error_m);
-  EXPECT_LT(run.final_error_m, 0.80);  // measured 0.55 m (clean 0.42 m)
+  EXPECT_LT(run.final_error_m, 1.00);  // measured 0.77 m (clean 0.73 m)
 }
 
 // NaN, infinite and zero-range points are dropped before anything stateful: the trajectory is unchanged.

@@ -34,15 +34,16 @@ add_test(NAME service_fleet_three_boats_tiny_product_chain
 set_tests_properties(service_fleet_three_boats_tiny_product_chain PROPERTIES FIXTURES_REQUIRED service_tiny_map
   FIXTURES_SETUP service_fleet_chain TIMEOUT 600 RUN_SERIAL TRUE)
 # Long-cover gates. The fleet runs over real DDS with real timing, so when a correction lands differs from run
-# to run. Measured: ground-truth map 6.6-13.5 cm per boat over five runs, product chain 11-32 cm over four
-# (docs/service.md). The gates sit above those spreads; the issue's 10 cm is not met reliably.
+# to run. Measured since the motion model averages the last second (2026-12-17), three runs each: ground-truth
+# map 2.5-4.1 cm per boat, product chain 6.7-8.4 cm (docs/service.md). The ground-truth map is gated at the
+# issue's 10 cm; the product chain, whose map is itself a few centimetres off, at 15 cm.
 foreach(boat boat-1 boat-2 boat-3)
   add_test(NAME service_fleet_${boat}_long_cover
-    COMMAND ${CMAKE_COMMAND} -DREPORT=${_service}/fleet/${boat}.eval.json "-DCHECKS=long_cover:horizontal:0.20"
+    COMMAND ${CMAKE_COMMAND} -DREPORT=${_service}/fleet/${boat}.eval.json "-DCHECKS=long_cover:horizontal:0.10"
             -P "${PROJECT_SOURCE_DIR}/tests/odometry/check_ate.cmake")
   set_tests_properties(service_fleet_${boat}_long_cover PROPERTIES FIXTURES_REQUIRED service_fleet)
   add_test(NAME service_fleet_chain_${boat}_long_cover
-    COMMAND ${CMAKE_COMMAND} -DREPORT=${_service}/fleet_chain/${boat}.eval.json "-DCHECKS=long_cover:horizontal:0.45"
+    COMMAND ${CMAKE_COMMAND} -DREPORT=${_service}/fleet_chain/${boat}.eval.json "-DCHECKS=long_cover:horizontal:0.15"
             -P "${PROJECT_SOURCE_DIR}/tests/odometry/check_ate.cmake")
   set_tests_properties(service_fleet_chain_${boat}_long_cover PROPERTIES FIXTURES_REQUIRED service_fleet_chain)
 endforeach()

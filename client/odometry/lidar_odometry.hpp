@@ -14,10 +14,18 @@
 
 namespace rivermap::odometry {
 
+/// The ICP settings of the odometry: the library's, with point-to-plane matching (when chosen) on planes
+/// only (see IcpConfig::planes_only).
+inline registration::IcpConfig odometryIcpDefaults() {
+  registration::IcpConfig icp;
+  icp.planes_only = true;
+  return icp;
+}
+
 struct OdometryConfig {
   PreprocessConfig preprocess;
   registration::LocalMapConfig map;
-  registration::IcpConfig icp;
+  registration::IcpConfig icp = odometryIcpDefaults();
   double sweep_duration_s = 0.1;  ///< 10 Hz sensors
   /// The constant-velocity motion model takes the mean motion over this many sweeps: from the last two
   /// alone, a few centimetres of jitter in two poses (a FIX blend) become a velocity error of decimetres

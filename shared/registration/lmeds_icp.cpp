@@ -64,6 +64,7 @@ IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const Poin
     for (const auto& p : source) {
       const Eigen::Vector3d q = T * p;
       if (!map.nearest(q, neighbor)) continue;
+      if (plane && config_.planes_only && neighbor.normal.isZero()) continue;
       // Point-to-plane where the map has a plane there, point-to-point elsewhere (edges, poles).
       matched_source_.push_back(p);
       matched_point_.push_back(neighbor.point);

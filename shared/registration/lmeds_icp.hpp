@@ -22,6 +22,11 @@ struct IcpConfig {
   double inlier_sigmas = 2.5;         ///< inliers: |r| <= inlier_sigmas * robust scale
   double min_scale_m = 0.01;          ///< the robust scale never drops below the range noise floor
   bool remap_degenerate = true;       ///< hold degenerate directions at the initial guess
+  /// Point-to-plane only: leave out the correspondences whose map point has no plane instead of matching
+  /// them point-to-point. A scan-to-map odometry wants this: a LiDAR fires at the same azimuths every sweep,
+  /// so along a wall its points land where the last sweep's did, and nearest-point pairs pull towards zero
+  /// motion (the demo's monotonous bank: 1.7 m of along-bank slip in 10 s with them, 7 cm without).
+  bool planes_only = false;
   /// A weak pull towards the initial guess (motion model or GNSS), per axis of the sensor frame:
   /// information [1/m^2] for x, y, z and [1/rad^2] for roll, pitch, yaw. It keeps weakly observed
   /// directions near the prior instead of letting noise walk them; 0 turns it off.

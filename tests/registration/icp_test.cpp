@@ -149,6 +149,35 @@ INSTANTIATE_TEST_SUITE_P(registration_icp, IcpScene, ::testing::Values(IcpMetric
 
 // A corridor (walls y = +-6 along x, no floor): x is unobservable. The guess is 0.3 m off along x and 0.2 m
 // along y; with remapping x stays where the guess put it and y is corrected.
+// planes_only (the odometry's setting): point-to-plane leaves out the pairs whose map point has no plane
+// (edges, poles, sparse voxels), still reaches the truth, and point-to-point ignores the flag.
+TEST_P(IcpScene, PlanesOnlyLeavesOutPairsWithoutAPlane) {
+  IcpConfig with = config(false), without = config(false);
+  with.planes_only = true;
+  const IcpResult a = LmedsIcp(with).align(source_, *map_, kTrue * kDisplacement);
+  const IcpResult b = LmedsIcp(without).align(source_, *map_, kTrue * kDisplacement);
+  MapNeighbor neighbor;
+  std::size_t planar = 0, found = 0;
+  for (const auto& p : source_) {
+    if (!map_->nearest(a.T_map_sensor * p, neighbor)) continue;
+    ++found;
+    planar += neighbor.normal.isZero() ? 0 : 1;
+  }
+  std::printf("[ planes only ] %s: %zu / %zu pairs (%zu of %zu near points on planes)\n", name(), a.correspondences,
+              b.correspondences, planar, found);
+  if (pointToPoint()) {
+    EXPECT_EQ(a.correspondences, b.correspondences);
+    EXPECT_TRUE(a.T_map_sensor.isApprox(b.T_map_sensor, 1e-12));
+    return;
+  }
+  ASSERT_LT(planar, found) << "the scene must have map points without a plane for this test to mean anything";
+  EXPECT_LT(a.correspondences, b.correspondences);
+  EXPECT_NEAR(static_cast<double>(a.correspondences), static_cast<double>(planar), 0.02 * static_cast<double>(found));
+  const Errors e = errorsOf(a.T_map_sensor, kTrue);
+  EXPECT_LT(e.translation_m, 0.01);
+  EXPECT_LT(e.rotation_deg, 0.05);
+}
+
 TEST(registration_icp, CorridorHoldsXAtTheGuessAndCorrectsY) {
   std::mt19937 rng(23);
   const LocalMap map = mapOf(test::corridor(100.0, rng));

@@ -117,6 +117,12 @@ IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const Poin
     result.inlier_ratio = static_cast<double>(inliers) / static_cast<double>(source.size());
     result.rmse_m = inliers ? std::sqrt(sum_squared / static_cast<double>(inliers)) : 0.0;
     result.robust_scale_m = scale;
+    // The level prior is information too: with it, height is held at the water level, not at the motion
+    // model's guess (walls alone leave z degenerate, and remapping would drop the prior's pull with it).
+    if (config_.level_prior && planar > 0) {
+      Vector6d unused = Vector6d::Zero();
+      addLevelPrior(T, H_plane, unused);
+    }
     result.degeneracy = analyzeDegeneracy(H_plane, planar, config_.degeneracy);
     if (inliers < 6) return result;
     // Prior towards the initial guess: residual = log(T_guess^-1 T) (first order), in the sensor frame.

@@ -114,6 +114,10 @@ int main(int argc, char** argv) {
   app.add_option("--sampling-seed", config.odometry.preprocess.sampling_seed, "seed of the uniform sampling (to measure the spread of results; 0 is the same as 1)");
   app.add_flag("--height-band", band, "match only points within -0.5..0.5 m of the sensor (the paper's band)");
   app.add_flag("--no-remap", no_remap, "do not hold degenerate directions at the prior");
+  bool point_pairs = false;
+  app.add_flag("--point-pairs", point_pairs,
+               "point-to-plane: also match map points without a plane point-to-point (off by default: against a local map "
+               "they pull towards zero motion along walls)");
   app.add_flag("!--no-level", level, "no water-level prior (height and tilt of a floating boat)");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -122,6 +126,7 @@ int main(int argc, char** argv) {
                                                             : rivermap::registration::IcpMetric::kPointToPoint;
     config.odometry.preprocess.use_height_band = band;
     config.odometry.icp.remap_degenerate = !no_remap;
+    config.odometry.icp.planes_only = !point_pairs;
     config.level_prior = level;
     const auto pass = rivermap::dataset::PassDataset::open(pass_dir);
     if (!from_odometry.empty()) {

@@ -29,7 +29,9 @@ set_tests_properties(odometry_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "gnss-
 # the paper's offline method -> evaluation). Since the motion model averages the last second (2026-12-17)
 # the chain is no longer chaotic: over sampling seeds 1-4 the adjusted trajectory measured 0.095-0.107 m
 # overall, 0.105-0.111 m short cover, 0.069-0.078 m long cover, 0.061-0.081 m vertical; the paper's method
-# 0.070-0.135 / 0.062-0.104 / 0.037-0.044 m (before: 0.09-0.90 m overall). The bounds sit a margin above.
+# 0.070-0.135 / 0.062-0.104 / 0.037-0.044 m (before: 0.09-0.90 m overall). With point-to-plane on planes
+# only and the level fix (same day, default seed): adjusted 0.076 / 0.101 / 0.086 / 0.039 m (all, short,
+# long, vertical), paper 0.048 / 0.067 / 0.052 / 0.053 m. The bounds sit a margin above.
 # docs/odometry.md has the figures and the issue's targets.
 set(_tiny "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny")
 # Both passes: the service tests (tests/service) build a map from this survey and sail the navigation pass.

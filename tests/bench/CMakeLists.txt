@@ -10,7 +10,7 @@ target_compile_definitions(bench_velodyne PRIVATE RIVERMAP_REAL_DATA_DIR="${RIVE
 add_test(NAME sensors_bench_velodyne_smoke COMMAND bench_velodyne --packets 2000 --runs 1)
 
 # Odometry: rivermap's LidarOdometry against PCL's IterativeClosestPoint on the same preloaded sweeps, e.g.
-#   build/bin/bench_odometry --pass out/demo/survey --frames 600
+#   build/bin/bench_odometry --pass out/demo/survey --frames 600 --metric point-to-plane   (the product's metric)
 rivermap_program(bench_odometry SOURCES bench_odometry.cpp
   DEPS rivermap::odometry rivermap::dataset rivermap::pcl CLI11::CLI11)
 # Smoke run on 5 s of the tiny survey it generates itself (~1 s), so the benchmark keeps building and working.

@@ -180,6 +180,11 @@ int main(int argc, char** argv) {
   app.add_option("--pcl-iterations", pcl_iterations, "PCL ICP: maximum iterations")->capture_default_str();
   app.add_option("--pcl-distance", pcl_distance, "PCL ICP: maximum correspondence distance [m]")->capture_default_str();
   app.add_flag("--no-pcl", skip_pcl, "skip the PCL baseline");
+  std::string metric = "point-to-point";
+  app.add_option("--metric", metric, "our ICP metric: point-to-point (the library's default, the figures before 2026-12-17) "
+                                     "or point-to-plane (the CLIs' and the product's, on planes only)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"point-to-point", "point-to-plane"}));
   CLI11_PARSE(app, argc, argv);
   if (!std::filesystem::is_directory(pass_dir)) {
     std::fprintf(stderr,
@@ -215,16 +220,18 @@ int main(int argc, char** argv) {
     config.sweep_duration_s = 1.0 / pass.manifest().lidar(lidar).rate_hz;
     config.icp.level_prior = true;
     config.icp.level_height_m = pass.manifest().water_level_m + pass.manifest().lidar(lidar).T_body_sensor.translation().z();
+    if (metric == "point-to-plane") config.icp.metric = rivermap::registration::IcpMetric::kPointToPlane;
 
     std::printf("bench_odometry  %s %s: %zu sweeps from %zu (%.0f points/sweep, %.1f m travelled), loaded in %.1f s "
                 "(%.0f MiB in memory, peak %.0f MiB)\n",
                 pass_dir.c_str(), lidar.c_str(), n, first, static_cast<double>(points) / static_cast<double>(n), distance_m,
                 load_s, loaded_mib, peakMiB());
     std::printf("allocator: glibc, M_MMAP_THRESHOLD=256MiB M_TRIM_THRESHOLD=512MiB; one thread\n");
-    std::printf("ours: LMedS ICP point-to-point, %d iterations max, %d sampled points, local map %.1f m voxels, level prior; "
+    std::printf("ours: LMedS ICP %s, %d iterations max, %d sampled points, local map %.1f m voxels, level prior; "
                 "PCL: IterativeClosestPoint<PointXYZ,PointXYZ>, %d iterations max, correspondences <= %.2f m, "
                 "transformation epsilon 1e-6, target = previous sweep's map points\n",
-                config.icp.max_iterations, config.preprocess.max_sampled_points, config.map.voxel_size_m, pcl_iterations, pcl_distance);
+                metric == "point-to-plane" ? "point-to-plane on planes only" : "point-to-point", config.icp.max_iterations,
+                config.preprocess.max_sampled_points, config.map.voxel_size_m, pcl_iterations, pcl_distance);
     std::printf("guess: truth's relative motion applied to the method's own previous estimate (row 3: our motion model)\n\n");
     std::printf("%-34s %9s %10s %10s %12s %12s %12s %10s  %s\n", "method", "frames", "ms/frame", "frames/s", "ATE h RMSE m",
                 "ATE 3D RMSE m", "final h err m", "peak MiB", "note");

@@ -64,12 +64,12 @@ class LidarOdometry {
   /// that much from outside, and the velocity must not take the correction for motion.
   void shiftMotionHistory(const Eigen::Isometry3d& T_new_old);
   const registration::LocalMap& map() const { return map_; }
+  /// The motion model's pose for a sweep at `stamp_s` (the initial guess when no prior is given).
+  Eigen::Isometry3d predict(double stamp_s) const;
   /// The deskewed sweep of the last call, sensor frame at its first firing.
   const std::vector<Eigen::Vector3d>& lastDeskewed() const { return deskewed_; }
 
  private:
-  Eigen::Isometry3d predict(double stamp_s) const;
-
   OdometryConfig config_;
   ScanPreprocessor preprocessor_;
   registration::LmedsIcp icp_;

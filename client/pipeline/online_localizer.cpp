@@ -22,7 +22,7 @@ odometry::OdometryConfig odometryConfigFor(const dataset::PassDataset& pass, con
 
 OnlineLocalizer::OnlineLocalizer(const dataset::PassDataset& pass, const OnlineLocalizerConfig& config)
     : config_(config), odometry_(odometryConfigFor(pass, config)), corrector_(config.correction),
-      reanchoring_(config.pass.reanchor) {
+      reanchoring_(config.pass.reanchor), fix_gate_(config.pass.fix_gate) {
   const auto& manifest = pass.manifest();
   const auto& frames = pass.frames(config.pass.lidar);
   extrinsics_ = {manifest.gnss.T_body_antenna, manifest.lidar(config.pass.lidar).T_body_sensor};
@@ -55,10 +55,11 @@ OnlineStep OnlineLocalizer::step(const io::LidarCloud& cloud, double stamp_s) {
   out.stamp_s = stamp_s;
   Eigen::Isometry3d decided = Eigen::Isometry3d::Identity();  // odom frame
   FrameLog log;
-  const auto reanchored = gnssSlamSweep(odometry_, reanchoring_, gnss_, extrinsics_, config_.pass, cloud, stamp_s,
+  const auto reanchored = gnssSlamSweep(odometry_, reanchoring_, fix_gate_, gnss_, extrinsics_, config_.pass, cloud, stamp_s,
                                         previous_odom_, corrector_.T_map_odom(), log, decided);
   out.seeded_by_gnss = log.seeded_by_gnss;
   out.float_guarded = log.float_guarded;
+  out.fix_refused = log.fix_refused;
   out.estimate = log.estimate;
   odometry_.integrate(stamp_s, decided, &out.estimate);
   corrector_.addOdometry(stamp_s, decided);

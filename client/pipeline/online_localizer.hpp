@@ -24,6 +24,7 @@ struct OnlineStep {
   Eigen::Isometry3d T_map_lidar = Eigen::Isometry3d::Identity();
   bool seeded_by_gnss = false;
   bool float_guarded = false;  ///< matched again from the RTK FLOAT position (pass_odometry's FLOAT guard)
+  bool fix_refused = false;    ///< the wrong-FIX gate refused the FIX of this sweep (positioning/fix_gate)
   odometry::FrameEstimate estimate;
 };
 
@@ -52,6 +53,7 @@ class OnlineLocalizer {
   odometry::LidarOdometry odometry_;
   positioning::MapCorrector corrector_;
   positioning::GnssReanchoring reanchoring_;
+  positioning::FixGate fix_gate_;
   std::size_t first_frame_ = 0;
   std::optional<Eigen::Isometry3d> previous_odom_;  ///< T_odom_lidar of the last sweep
   bool last_outdoor_ = false;

@@ -24,7 +24,7 @@ void loadPassGnss(const dataset::PassDataset& pass, const std::string& lidar, Pa
 }
 
 std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry,
-                                               positioning::GnssReanchoring& reanchoring,
+                                               positioning::GnssReanchoring& reanchoring, positioning::FixGate& fix_gate,
                                                const std::vector<positioning::GnssObservation>& gnss,
                                                const positioning::Extrinsics& extrinsics, const PassOdometryConfig& config,
                                                const io::LidarCloud& cloud, double stamp_s,
@@ -36,6 +36,16 @@ std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry
     // Orientation from the last estimate (heading changes little in 0.1 s), position from the antenna.
     fix_map = positioning::lidarPositionFromFix(gnss, stamp_s, (T_map_odom * *previous_odom).linear(), extrinsics);
   log.stamp_s = stamp_s;
+  if (fix_map) {
+    const Eigen::Vector3d predicted_map = T_map_odom * odometry.predict(stamp_s).translation();
+    const bool continuous = reanchoring.use(stamp_s) != positioning::FixUse::kReanchor;
+    if (!fix_gate.accept(stamp_s, *fix_map, predicted_map, T_map_odom * previous_odom->translation(), continuous)) {
+      fix_map.reset();  // a wrong fix: this sweep goes on as without FIX
+      log.fix_refused = true;
+    }
+  } else {
+    fix_gate.noFix();
+  }
   const positioning::FixUse use = fix_map ? reanchoring.use(stamp_s) : positioning::FixUse::kSettle;
   // Seeded: the FIX is the initial guess, which also holds the directions the sweep cannot see. While the
   // odom frame settles after a gap the matched pose is kept as it is; otherwise it is blended towards the FIX.
@@ -139,6 +149,7 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
   // gap (positioning/gnss_reanchoring), so the map stays one rigid frame and the increments stay clean.
   Eigen::Isometry3d T_map_odom = Eigen::Isometry3d::Identity();
   positioning::GnssReanchoring reanchoring(config.reanchor);
+  positioning::FixGate fix_gate(config.fix_gate);
   if (first < end) reanchoring.start(frames[first].stamp_s, start_pose.translation());
   std::optional<Eigen::Isometry3d> previous;  // T_odom_lidar of the last sweep
   for (std::size_t i = first; i < end; ++i) {
@@ -146,7 +157,7 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
     pass.loadFrame(config.lidar, i, cloud);
     FrameLog log;
     Eigen::Isometry3d decided = Eigen::Isometry3d::Identity();
-    if (const auto refit = gnssSlamSweep(odometry, reanchoring, result.gnss, result.extrinsics, config, cloud, stamp_s,
+    if (const auto refit = gnssSlamSweep(odometry, reanchoring, fix_gate, result.gnss, result.extrinsics, config, cloud, stamp_s,
                                          previous, T_map_odom, log, decided))
       T_map_odom = *refit;
     finishSweep(odometry, log, decided, T_map_odom, result);

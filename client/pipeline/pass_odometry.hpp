@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "client/odometry/lidar_odometry.hpp"
+#include "client/positioning/fix_gate.hpp"
 #include "client/positioning/gnss_observation.hpp"
 #include "client/positioning/gnss_reanchoring.hpp"
 #include "client/positioning/pose_track.hpp"
@@ -36,6 +37,8 @@ struct PassOdometryConfig {
   double float_guard_drift = 0.015;
   /// GNSS/SLAM: when FIX comes back after a gap, the odom frame is moved onto it instead of the sweeps.
   positioning::ReanchorSettings reanchor;
+  /// GNSS/SLAM: a FIX that jumps against the motion model is refused until it is back (a wrong fix).
+  positioning::FixGateSettings fix_gate;
   std::size_t first_frame = 0, max_frames = 0;  ///< 0: to the end
 };
 
@@ -43,6 +46,7 @@ struct FrameLog {
   double stamp_s = 0.0;
   bool seeded_by_gnss = false;
   bool float_guarded = false;  ///< matched again from the FLOAT position (the first match had slipped)
+  bool fix_refused = false;    ///< a FIX was there but the wrong-FIX gate refused it (positioning/fix_gate)
   odometry::FrameEstimate estimate;
 };
 
@@ -68,11 +72,11 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
                                    const std::function<void(std::size_t done, std::size_t total)>& progress = {});
 
 /// One GNSS/SLAM sweep in the odom frame (conventional mode: the scan matching alone), shared by the pass
-/// pipeline and the online localizer: seeds the match with the FIX when two epochs bracket the sweep, blends
-/// it towards the FIX, and re-anchors the odom frame after a gap. Writes the log and the decided odom pose
+/// pipeline and the online localizer: seeds the match with the FIX when two epochs bracket the sweep and the
+/// wrong-FIX gate accepts it, blends it towards the FIX, and re-anchors the odom frame after a gap. Writes the log and the decided odom pose
 /// (which the caller adds to the map); returns the new T_map_odom when it moves.
 std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry,
-                                               positioning::GnssReanchoring& reanchoring,
+                                               positioning::GnssReanchoring& reanchoring, positioning::FixGate& fix_gate,
                                                const std::vector<positioning::GnssObservation>& gnss,
                                                const positioning::Extrinsics& extrinsics, const PassOdometryConfig& config,
                                                const io::LidarCloud& cloud, double stamp_s,

@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
         const Eigen::Isometry3d& T_map_odom = localizer.corrector().T_map_odom();
         char line[256];
         std::snprintf(line, sizeof(line), "%.6f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%.4f\n", step.stamp_s,
-                      step.seeded_by_gnss ? "gnss" : step.float_guarded ? "float" : "odometry", step.T_map_lidar.translation().x(),
+                      step.seeded_by_gnss ? "gnss" : step.float_guarded ? "float" : step.fix_refused ? "fix_refused" : "odometry", step.T_map_lidar.translation().x(),
                       step.T_map_lidar.translation().y(), step.T_map_lidar.translation().z(),
                       rivermap::positioning::yawOf(step.T_map_lidar.linear()) * 180.0 / M_PI,
                       T_map_odom.translation().x(), T_map_odom.translation().y(),

@@ -28,7 +28,7 @@ void writeFrameLog(const std::string& path, const rivermap::pipeline::PassOdomet
     const auto& e = f.estimate;
     const auto& d = e.icp.degeneracy.axis_degenerate;
     std::snprintf(line, sizeof(line), "%.6f,%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.3f\n",
-                  f.stamp_s, f.seeded_by_gnss ? "gnss" : f.float_guarded ? "float" : "odometry", e.preprocess.input, e.preprocess.sampled,
+                  f.stamp_s, f.seeded_by_gnss ? "gnss" : f.float_guarded ? "float" : f.fix_refused ? "fix_refused" : "odometry", e.preprocess.input, e.preprocess.sampled,
                   e.icp.correspondences, e.icp.inliers, e.icp.inlier_ratio, e.icp.rmse_m, e.icp.robust_scale_m,
                   e.icp.iterations, d[0], d[1], d[2], d[3], d[4], d[5], e.preprocess_ms, e.register_ms, e.map_ms);
     log.stream() << line;

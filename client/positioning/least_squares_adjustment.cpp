@@ -220,7 +220,8 @@ void addPrior(const Problem& pb, const Eigen::VectorXd& x, bool biases, const Le
   if (!biases) return;
   const int nb = static_cast<int>(x.size()) - 2;
   const double w_scale = 1.0 / (s.scale_bias_sigma * s.scale_bias_sigma);
-  const double w_yaw = 1.0 / (s.yaw_bias_sigma_rad_per_m * s.yaw_bias_sigma_rad_per_m);
+  // A zero sigma holds the yaw drift at zero (a stiff prior keeps the unknowns and the sparsity the same).
+  const double w_yaw = s.yaw_bias_sigma_rad_per_m > 0.0 ? 1.0 / (s.yaw_bias_sigma_rad_per_m * s.yaw_bias_sigma_rad_per_m) : 1e16;
   lin.triplets.emplace_back(nb, nb, w_scale);
   lin.triplets.emplace_back(nb + 1, nb + 1, w_yaw);
   lin.g(nb) += w_scale * x(nb);

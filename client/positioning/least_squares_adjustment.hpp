@@ -46,9 +46,18 @@ struct LeastSquaresSettings {
   EdgeInformation edge_information;       ///< optional per-edge information (replaces the sigmas)
   bool estimate_odometry_bias = true;     ///< two more unknowns: odometry scale error and yaw drift per metre
   double scale_bias_sigma = 0.05;         ///< prior 1-sigma of the scale error [-]
-  double yaw_bias_sigma_rad_per_m = 0.005;  ///< prior 1-sigma of the yaw drift [rad/m]
+  /// Prior 1-sigma of the pass-wide yaw drift [rad/m]; 0 holds it at zero (the default). The scan matching's
+  /// heading drifts where GNSS is out (demo: 1.6e-5 rad/m under the expressway), but one rate for the whole
+  /// pass also turns the FIX-pinned stretches, and the random walk then fights it there: on demo, with the
+  /// wrong-FIX gate, the long cover measured 0.078-0.097 m with it (sigma 0.005) and 0.046-0.049 m without,
+  /// over three sampling seeds; tiny's long cover went 0.086 -> 0.106 m.
+  double yaw_bias_sigma_rad_per_m = 0.0;
   KindSelection kinds;                    ///< which solution kinds are used
-  double float_sigma_scale = 3.0;         ///< FLOAT sigmas multiplied by this (its errors are correlated)
+  /// FLOAT sigmas multiplied by this. Against the loose odometry edges above, FLOAT at x3 pulled the
+  /// adjustment by its own 0.25 m errors near every cover (tiny: 0.18 m across the track at a FLOAT stretch
+  /// where the paper's method, which ignores FLOAT, was 0.05 m off); at x10 it still holds a slipping
+  /// odometry. Measured 2026-12-17: tiny 0.083 -> 0.051 m overall, demo 0.047 -> 0.041 m (three seeds).
+  double float_sigma_scale = 10.0;
   bool exclude_rejected_fix = true;       ///< leave out the FIX epochs rejectWrongFix flags
   RobustLoss loss = RobustLoss::kCauchy;
   double loss_scale = 3.0;                ///< on the whitened residual norm (sigmas)

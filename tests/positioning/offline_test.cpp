@@ -41,6 +41,7 @@ LeastSquaresSettings simulatedOdometryWeights() {
   s.vertical_sigma_per_m = 0.01;
   s.yaw_sigma_per_m = 0.002;
   s.float_sigma_scale = 2.0;
+  s.yaw_bias_sigma_rad_per_m = 0.005;  // simulateOdometry's yaw drift is one rate over the whole pass
   return s;
 }
 
@@ -171,7 +172,9 @@ TEST_F(positioning_offline, ThirtySecondOutageInOpenSky) {
     obs.push_back(o);
   }
   const OfflineResult paper = paperOfflineTrajectory(odo, obs, pass.extrinsics);
-  const LeastSquaresResult lsq = adjustLeastSquares(odo, obs, pass.extrinsics);
+  // The simulated odometry drifts 0.05 deg/m in yaw over the whole pass, which the defaults (the real scan
+  // matching's, no pass-wide yaw drift) do not model: with them the worst error here is 0.32 m.
+  const LeastSquaresResult lsq = adjustLeastSquares(odo, obs, pass.extrinsics, simulatedOdometryWeights());
   const double paper_worst = worstErrorAt(paper.poses, obs, lost), lsq_worst = worstErrorAt(lsq.poses, obs, lost);
   std::printf("30 s outage (open sky, with the stop and 15 deg turn): worst error paper %.3f, least squares %.3f m\n",
               paper_worst, lsq_worst);
@@ -201,7 +204,7 @@ TEST(positioning_offline_synthetic, LeastSquaresOnSevenThousandFramesInUnderASec
   }
   const OdometryTrajectory odo = test::simulateOdometry(gt, {});
   const auto t_start = std::chrono::steady_clock::now();
-  const LeastSquaresResult lsq = adjustLeastSquares(odo, obs, Extrinsics{});
+  const LeastSquaresResult lsq = adjustLeastSquares(odo, obs, Extrinsics{}, simulatedOdometryWeights());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   double sum2 = 0.0;
   for (std::size_t i = 0; i < gt.size(); ++i)

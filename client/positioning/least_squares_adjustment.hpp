@@ -12,8 +12,9 @@
 //    cannot pull the solution (iteratively reweighted);
 //  - a weak prior on the first node (gauge when GNSS is scarce);
 //  - optionally (default) two pass-wide unknowns for the odometry's systematic drift, a scale error and a
-//    yaw drift per metre, with priors: drift is mostly systematic, and without them the random-walk weights
-//    would let the adjustment bend the yaw to absorb a scale error (seen on the tiny pass: 0.57 m vs 0.07 m).
+//    yaw drift per metre, with priors: without the scale the random-walk weights would let the adjustment
+//    bend the yaw to absorb a scale error (seen on the tiny pass: 0.57 m vs 0.07 m). The yaw drift is held
+//    at zero by default (see yaw_bias_sigma_rad_per_m).
 // Solved by Gauss-Newton on the sparse normal equations (Eigen SimplicialLDLT), started from the paper's
 // offline trajectory. Frames between keyframes get the odometry with the correction interpolated.
 #include <Eigen/Core>

@@ -24,7 +24,12 @@ struct MapBuildConfig {
   double tile_size_m = 50.0;     ///< whole metres (Autoware reads tile corners as integers)
   double voxel_size_m = 0.1;     ///< one point per voxel
   double smoothing_radius_m = 0.15;  ///< a point is the mean of the returns of neighbouring voxels this near (0: centroid)
-  double band_min_m = 1.5;       ///< kept band, above each pass's water level (paper: 1.5-2.5 m)
+  /// Kept band above each pass's water level (the paper's 1.5-2.5 m: the bank walls). Measured 2026-12-17
+  /// on demo: up to 6 m (wall tops, the first storeys behind them, bridge decks) relocalization against the
+  /// ground-truth map succeeds in 99.8 / 100 % instead of 92.0 / 92.4 %, but the map built from the
+  /// least-squares trajectory then lies a median 3.4 cm from the true surfaces instead of 1.9 cm (the high
+  /// points carry more of the trajectory's heading error). docs/relocalization.md.
+  double band_min_m = 1.5;
   double band_max_m = 2.5;
   double min_range_m = 2.0;      ///< closer returns are the boat itself
   double max_range_m = 80.0;     ///< farther returns carry more of the pose's rotation error

@@ -48,7 +48,7 @@ struct LeastSquaresSettings {
   bool estimate_odometry_bias = true;     ///< two more unknowns: odometry scale error and yaw drift per metre
   double scale_bias_sigma = 0.05;         ///< prior 1-sigma of the scale error [-]
   /// Prior 1-sigma of the pass-wide yaw drift [rad/m]; 0 holds it at zero (the default). The scan matching's
-  /// heading drifts where GNSS is out (demo: 1.6e-5 rad/m under the expressway), but one rate for the whole
+  /// heading drifts where GNSS is out (demo: about 1.9e-5 rad/m under the expressway), but one rate for the whole
   /// pass also turns the FIX-pinned stretches, and the random walk then fights it there: on demo, with the
   /// wrong-FIX gate, the long cover measured 0.078-0.097 m with it (sigma 0.005) and 0.046-0.049 m without,
   /// over three sampling seeds; tiny's long cover went 0.086 -> 0.106 m.

@@ -73,8 +73,9 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
 
 /// One GNSS/SLAM sweep in the odom frame (conventional mode: the scan matching alone), shared by the pass
 /// pipeline and the online localizer: seeds the match with the FIX when two epochs bracket the sweep and the
-/// wrong-FIX gate accepts it, blends it towards the FIX, and re-anchors the odom frame after a gap. Writes the log and the decided odom pose
-/// (which the caller adds to the map); returns the new T_map_odom when it moves.
+/// wrong-FIX gate accepts it, blends it towards the FIX, and re-anchors the odom frame after a gap. Writes
+/// the log and the decided odom pose (which the caller adds to the map); returns the new T_map_odom when it
+/// moves.
 std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry,
                                                positioning::GnssReanchoring& reanchoring, positioning::FixGate& fix_gate,
                                                const std::vector<positioning::GnssObservation>& gnss,

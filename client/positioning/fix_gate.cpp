@@ -41,9 +41,9 @@ bool FixGate::accept(double stamp_s, const Eigen::Vector3d& fix_map, const Eigen
     return false;
   }
   const double refused_s = stamp_s - refused_since_s_;
-  const bool back = (offset - reference_).norm() <= settings_.jump_m + settings_.drift_per_s * refused_s;
-  // A jump back: the FIX moved against the motion model again and took at least half the deviation away.
   const Eigen::Vector2d deviation = offset - reference_;
+  const bool back = deviation.norm() <= settings_.jump_m + settings_.drift_per_s * refused_s;
+  // A jump back: the FIX moved against the motion model again and took at least half the deviation away.
   const bool undone = jump.norm() > settings_.jump_m && deviation.norm() < 0.5 * (deviation - jump).norm();
   // Only once the FIX has stopped jumping: the sweep between two epochs sees the jump back half done.
   const bool settled = step.norm() <= 0.5 * settings_.jump_m;

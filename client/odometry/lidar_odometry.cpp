@@ -22,7 +22,7 @@ Eigen::Isometry3d scaleMotion(const Eigen::Isometry3d& T, double fraction) {
 }  // namespace
 
 LidarOdometry::LidarOdometry(const OdometryConfig& config)
-    : config_(config), preprocessor_(config.preprocess), icp_(config.icp), map_(config.map) {
+    : config_(config), preprocessor_(config.preprocess), icp_(config.icp), map_(config.map), water_(config.water) {
   recent_.reserve(static_cast<std::size_t>(std::max(config_.motion_window_sweeps, 2)) + 1);
 }
 
@@ -65,8 +65,17 @@ FrameEstimate LidarOdometry::match(const io::LidarCloud& cloud, double stamp_s, 
   estimate.seeded_by_prior = prior.has_value();
   estimate.T_map_lidar = estimate.initial_guess;
   start = Clock::now();
+  std::optional<registration::LevelObservation> level;
+  if (config_.water_plane && config_.icp.level_prior) {
+    const Eigen::Isometry3d& guess = estimate.initial_guess;
+    estimate.water = water_.find(deskewed_, guess.linear().transpose() * Eigen::Vector3d::UnitZ(),
+                                 config_.icp.level_height_m - config_.water_level_m);
+    if (estimate.water)
+      level = registration::LevelObservation{estimate.water->up_sensor, config_.water_level_m + estimate.water->height_m,
+                                             config_.water.sigma_m, config_.water.sigma_rad};
+  }
   if (!map_.empty() && !sampled_.empty()) {
-    estimate.icp = icp_.align(sampled_, map_, estimate.initial_guess);
+    estimate.icp = icp_.align(sampled_, map_, estimate.initial_guess, level ? &*level : nullptr);
     estimate.matched = estimate.icp.inliers >= 6;
     if (estimate.matched) estimate.T_map_lidar = estimate.icp.T_map_sensor;
   }

@@ -9,6 +9,7 @@
 
 #include "shared/registration/lmeds_icp.hpp"
 #include "shared/registration/local_map.hpp"
+#include "shared/registration/water_plane.hpp"
 #include "client/odometry/scan_preprocessor.hpp"
 #include "shared/io/lidar_pcd.hpp"
 
@@ -32,7 +33,20 @@ struct OdometryConfig {
   /// per second, which a monotonous wall lets the boat keep for the whole stretch (demo survey, least
   /// squares: 0.117 m overall with 2, 0.067 m with 10). One second: a boat's speed barely changes in it.
   int motion_window_sweeps = 10;
+  /// With the level prior on: the water plane of each sweep (registration/water_plane) replaces the prior's
+  /// calm water where it is found. Scan matching alone leaves roll and pitch to the motion model along walls
+  /// (demo survey: 1 deg RMS error against +-2.6 deg of wave motion); the water shows them every sweep.
+  bool water_plane = true;
+  registration::WaterPlaneConfig water;
+  double water_level_m = 0.0;  ///< map z of the water surface (with icp.level_height_m: set by levelOnWater)
 };
+
+/// Sets the level prior's heights for a boat whose sensor is mounted `sensor_height_m` above the water line
+/// on water at `water_level_m` (map z); the caller turns `icp.level_prior` on or off.
+inline void levelOnWater(OdometryConfig& config, double water_level_m, double sensor_height_m) {
+  config.water_level_m = water_level_m;
+  config.icp.level_height_m = water_level_m + sensor_height_m;
+}
 
 struct FrameEstimate {
   double stamp_s = 0.0;
@@ -41,6 +55,7 @@ struct FrameEstimate {
   bool seeded_by_prior = false;
   bool matched = false;  ///< false for the first sweep and for sweeps with nothing to match
   registration::IcpResult icp;
+  std::optional<registration::WaterPlane> water;  ///< the water plane found in the sweep, if any
   PreprocessStats preprocess;
   double preprocess_ms = 0.0, register_ms = 0.0, map_ms = 0.0;
 };
@@ -74,6 +89,7 @@ class LidarOdometry {
   ScanPreprocessor preprocessor_;
   registration::LmedsIcp icp_;
   registration::LocalMap map_;
+  registration::WaterPlaneFinder water_;
   std::vector<Eigen::Vector3d> deskewed_, sampled_, to_insert_;
   Eigen::Isometry3d start_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d seed_motion_ = Eigen::Isometry3d::Identity();

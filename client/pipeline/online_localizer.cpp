@@ -14,7 +14,7 @@ odometry::OdometryConfig odometryConfigFor(const dataset::PassDataset& pass, con
   odometry::OdometryConfig odometry = config.pass.odometry;
   odometry.sweep_duration_s = 1.0 / lidar.rate_hz;
   odometry.icp.level_prior = config.pass.level_prior;
-  odometry.icp.level_height_m = manifest.water_level_m + lidar.T_body_sensor.translation().z();
+  odometry::levelOnWater(odometry, manifest.water_level_m, lidar.T_body_sensor.translation().z());
   return odometry;
 }
 

@@ -126,7 +126,7 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
   odometry_config.sweep_duration_s = 1.0 / lidar.rate_hz;
   // The level prior needs the map's water height; a local frame from the first sweep has none.
   odometry_config.icp.level_prior = config.level_prior && !result.local_frame;
-  odometry_config.icp.level_height_m = manifest.water_level_m + lidar.T_body_sensor.translation().z();
+  odometry::levelOnWater(odometry_config, manifest.water_level_m, lidar.T_body_sensor.translation().z());
   odometry::LidarOdometry odometry(odometry_config);
 
   std::size_t first = config.first_frame;

@@ -34,13 +34,15 @@ using EdgeInformation = std::function<std::optional<Eigen::Matrix<double, 6, 6>>
 
 struct LeastSquaresSettings {
   std::size_t keyframe_every = 1;         ///< nodes every N frames (1: every frame)
-  // The scan matching's heading is good (the banks show it), its horizontal translation much less so (a
-  // river is monotonous along its axis, and the odometry slips there), its height is held by the water-level
-  // prior: loose in translation and tight in yaw, the adjustment spreads a misclosure along the track as
-  // the compass rule does instead of bending the heading. Measured on tiny and demo (docs/odometry.md).
-  double odometry_sigma_per_m = 0.2;      ///< horizontal translation 1-sigma per metre travelled [m/m]
-  double vertical_sigma_per_m = 0.06;     ///< vertical [m/m]
-  double yaw_sigma_per_m = 0.0005;        ///< yaw 1-sigma per metre travelled [rad/m]
+  // The scan matching's heading is good (the banks show it); its height and tilt are measured every sweep on
+  // the water (registration/water_plane); its translation is worse, most of all along a monotonous river.
+  // Before the water plane the odometry slipped along the banks and the translation edges were 0.2 m/m
+  // (a misclosure spread along the track as the compass rule does, instead of bending the heading). Since,
+  // they are tighter, which also carries the FIX track's direction into the heading, and the vertical ones
+  // keep GNSS's vertical noise out. Measured on tiny and demo (docs/odometry.md, "The water plane").
+  double odometry_sigma_per_m = 0.05;     ///< horizontal translation 1-sigma per metre travelled [m/m]
+  double vertical_sigma_per_m = 0.005;    ///< vertical [m/m]
+  double yaw_sigma_per_m = 0.001;         ///< yaw 1-sigma per metre travelled [rad/m] (lets the long cover's heading drift out)
   double yaw_sigma_per_rad = 0.01;        ///< yaw 1-sigma per radian turned [rad/rad]
   double min_sigma_m = 0.002;             ///< floor of the translation sigma of an edge [m]
   double min_sigma_rad = 0.0002;          ///< floor of the yaw sigma of an edge [rad]

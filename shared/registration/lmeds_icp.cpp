@@ -26,30 +26,31 @@ Eigen::Isometry3d expSe3(const Vector6d& delta) {  // first-order translation, e
 
 }  // namespace
 
-// Height residual t_z - h (d/dv = R row z) and tilt residual of the up axis, (R e_z).xy, with
-// d(R exp(w) e_z)/dw = R [e_z]x^T restricted to the map's x and y rows.
-void LmedsIcp::addLevelPrior(const Eigen::Isometry3d& T, Eigen::Matrix<double, 6, 6>& H, Eigen::Matrix<double, 6, 1>& b) const {
+// Height residual t_z - h (d/dv = R row z) and tilt residual (R u).xy of the observed up axis u, with
+// d(R exp(w) u)/dw = -R [u]x restricted to the map's x and y rows (u = e_z on calm water).
+void LmedsIcp::addLevel(const Eigen::Isometry3d& T, const LevelObservation& level, Eigen::Matrix<double, 6, 6>& H,
+                        Eigen::Matrix<double, 6, 1>& b) {
   const Eigen::Matrix3d R = T.linear();
   Eigen::Matrix<double, 1, 6> Jz = Eigen::Matrix<double, 1, 6>::Zero();
   Jz.leftCols<3>() = R.row(2);
-  const double wz = 1.0 / (config_.level_sigma_m * config_.level_sigma_m);
-  const double rz = T.translation().z() - config_.level_height_m;
+  const double wz = 1.0 / (level.sigma_m * level.sigma_m);
+  const double rz = T.translation().z() - level.map_z_m;
   H += wz * Jz.transpose() * Jz;
   b += wz * Jz.transpose() * rz;
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();  // w x e_z = (w_y, -w_x, 0)
-  M(0, 1) = 1.0;
-  M(1, 0) = -1.0;
-  const Eigen::Matrix3d dUp = R * M;
+  const Eigen::Matrix3d dUp = -R * skew(level.up_sensor);
   Eigen::Matrix<double, 2, 6> Jt = Eigen::Matrix<double, 2, 6>::Zero();
   Jt.rightCols<3>() = dUp.topRows<2>();
-  const Eigen::Vector2d rt = R.col(2).head<2>();
-  const double wt = 1.0 / (config_.level_sigma_rad * config_.level_sigma_rad);
+  const Eigen::Vector2d rt = (R * level.up_sensor).head<2>();
+  const double wt = 1.0 / (level.sigma_rad * level.sigma_rad);
   H += wt * Jt.transpose() * Jt;
   b += wt * Jt.transpose() * rt;
 }
 
-IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const PointMap& map, const Eigen::Isometry3d& initial_guess) {
+IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const PointMap& map, const Eigen::Isometry3d& initial_guess,
+                          const LevelObservation* level) {
   IcpResult result;
+  const LevelObservation calm{Eigen::Vector3d::UnitZ(), config_.level_height_m, config_.level_sigma_m, config_.level_sigma_rad};
+  const LevelObservation* const used_level = level ? level : config_.level_prior ? &calm : nullptr;
   result.T_map_sensor = initial_guess;
   if (source.empty() || map.empty()) return result;
   Eigen::Isometry3d T = initial_guess;
@@ -119,9 +120,9 @@ IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const Poin
     result.robust_scale_m = scale;
     // The level prior is information too: with it, height is held at the water level, not at the motion
     // model's guess (walls alone leave z degenerate, and remapping would drop the prior's pull with it).
-    if (config_.level_prior && planar > 0) {
+    if (used_level && planar > 0) {
       Vector6d unused = Vector6d::Zero();
-      addLevelPrior(T, H_plane, unused);
+      addLevel(T, *used_level, H_plane, unused);
     }
     result.degeneracy = analyzeDegeneracy(H_plane, planar, config_.degeneracy);
     if (inliers < 6) return result;
@@ -134,7 +135,7 @@ IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const Poin
       H(a, a) += config_.prior_information[static_cast<size_t>(a)];
       b(a) += config_.prior_information[static_cast<size_t>(a)] * offset(a);
     }
-    if (config_.level_prior) addLevelPrior(T, H, b);
+    if (used_level) addLevel(T, *used_level, H, b);
     Vector6d delta = H.ldlt().solve(-b);
     if (!delta.allFinite()) return result;
     if (config_.remap_degenerate) delta = result.degeneracy.projection * delta;

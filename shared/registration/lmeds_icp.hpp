@@ -41,6 +41,15 @@ struct IcpConfig {
   DegeneracyConfig degeneracy;
 };
 
+/// A measured level for one call (e.g. the water plane of the sweep, registration/water_plane): replaces the
+/// level prior's calm water (up axis vertical, height `level_height_m`) with what was seen.
+struct LevelObservation {
+  Eigen::Vector3d up_sensor = Eigen::Vector3d::UnitZ();  ///< the map's up axis in the sensor frame
+  double map_z_m = 0.0;     ///< the sensor's map height [m]
+  double sigma_m = 0.01;
+  double sigma_rad = 0.0015;
+};
+
 struct IcpResult {
   Eigen::Isometry3d T_map_sensor = Eigen::Isometry3d::Identity();
   bool converged = false;
@@ -58,13 +67,16 @@ struct IcpResult {
 class LmedsIcp {
  public:
   explicit LmedsIcp(const IcpConfig& config) : config_(config) {}
-  IcpResult align(const std::vector<Eigen::Vector3d>& source, const PointMap& map, const Eigen::Isometry3d& initial_guess);
+  /// `level`: a measured level for this call (used with or without `level_prior`); nullptr: the prior's calm water.
+  IcpResult align(const std::vector<Eigen::Vector3d>& source, const PointMap& map, const Eigen::Isometry3d& initial_guess,
+                  const LevelObservation* level = nullptr);
   /// Changes the settings between calls (e.g. a per-request prior) and keeps the buffers.
   void setConfig(const IcpConfig& config) { config_ = config; }
   const IcpConfig& config() const { return config_; }
 
  private:
-  void addLevelPrior(const Eigen::Isometry3d& T, Eigen::Matrix<double, 6, 6>& H, Eigen::Matrix<double, 6, 1>& b) const;
+  static void addLevel(const Eigen::Isometry3d& T, const LevelObservation& level, Eigen::Matrix<double, 6, 6>& H,
+                       Eigen::Matrix<double, 6, 1>& b);
 
   IcpConfig config_;
   // Buffers kept across calls: correspondences of the current iteration.

@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
     rivermap::odometry::OdometryConfig config;
     config.sweep_duration_s = 1.0 / pass.manifest().lidar(lidar).rate_hz;
     config.icp.level_prior = true;
-    config.icp.level_height_m = pass.manifest().water_level_m + pass.manifest().lidar(lidar).T_body_sensor.translation().z();
+    rivermap::odometry::levelOnWater(config, pass.manifest().water_level_m, pass.manifest().lidar(lidar).T_body_sensor.translation().z());
     if (metric == "point-to-plane") config.icp.metric = rivermap::registration::IcpMetric::kPointToPlane;
 
     std::printf("bench_odometry  %s %s: %zu sweeps from %zu (%.0f points/sweep, %.1f m travelled), loaded in %.1f s "

@@ -26,11 +26,10 @@ add_test(NAME odometry_cli_help COMMAND $<TARGET_FILE:rivermap-odometry> --help)
 set_tests_properties(odometry_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "gnss-slam.*conventional.*--paper.*--adjusted")
 
 # Regression gates on the tiny survey: the whole GNSS/SLAM chain (simulator -> odometry -> least squares and
-# the paper's offline method -> evaluation). Measured 2026-12-17 (wrong-FIX gate, no pass-wide yaw drift and
-# FLOAT at 10x its sigma in the adjustment), sampling seeds 1-4: adjusted 0.048-0.051 m overall,
-# 0.054-0.060 m short cover, 0.059-0.068 m long cover, 0.045-0.046 m vertical; the paper's method
-# 0.045-0.048 / 0.056-0.067 / 0.043-0.052 / 0.053 m. The bounds sit about 2 cm above.
-# docs/odometry.md has the figures and the issue's targets.
+# the paper's offline method -> evaluation). Measured 2026-12-17 (water plane in the odometry, translation
+# edges 0.05 m/m in the adjustment), sampling seeds 1-4: adjusted 0.025 m overall, 0.013-0.014 m short cover,
+# 0.015-0.018 m long cover, 0.025 m vertical; the paper's method 0.029 / 0.015-0.016 / 0.014-0.019 / 0.051 m.
+# The bounds sit about 2 cm above. docs/odometry.md has the figures and the issue's targets.
 set(_tiny "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny")
 # Both passes: the service tests (tests/service) build a map from this survey and sail the navigation pass.
 add_test(NAME odometry_regression_tiny_data
@@ -48,7 +47,7 @@ foreach(trajectory adjusted paper)
   set_tests_properties(odometry_regression_tiny_eval_${trajectory} PROPERTIES
     FIXTURES_REQUIRED odometry_regression_run FIXTURES_SETUP odometry_regression_${trajectory})
 endforeach()
-set(_adjusted_gates "all:horizontal:0.07;short_cover:horizontal:0.08;long_cover:horizontal:0.09;all:vertical:0.07")
+set(_adjusted_gates "all:horizontal:0.045;short_cover:horizontal:0.035;long_cover:horizontal:0.04;all:vertical:0.045")
 add_test(NAME odometry_regression_tiny_adjusted
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/adjusted.json
           "-DCHECKS=${_adjusted_gates}"
@@ -56,7 +55,7 @@ add_test(NAME odometry_regression_tiny_adjusted
 set_tests_properties(odometry_regression_tiny_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_adjusted)
 add_test(NAME odometry_regression_tiny_paper
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/paper.json
-          "-DCHECKS=all:horizontal:0.07;short_cover:horizontal:0.09;long_cover:horizontal:0.07;all:vertical:0.08"
+          "-DCHECKS=all:horizontal:0.05;short_cover:horizontal:0.035;long_cover:horizontal:0.04;all:vertical:0.07"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_tiny_paper PROPERTIES FIXTURES_REQUIRED odometry_regression_paper)
 # --from-odometry re-runs the adjustment from the written odom-frame poses (TUM precision): the same gates hold.

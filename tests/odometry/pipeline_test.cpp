@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -51,13 +53,26 @@ OdometryConfig odometryConfig() {
   return config;
 }
 
-OdometryRun runOdometry(const CloudEdit& edit = {}) {
+/// As the pass pipeline runs it: point-to-plane on planes, the level prior (water level and mounting height
+/// from the manifest).
+OdometryConfig levelledConfig(bool water_plane) {
+  OdometryConfig config = odometryConfig();
+  config.icp = odometryIcpDefaults();
+  config.icp.metric = registration::IcpMetric::kPointToPlane;
+  const auto& manifest = ShortPass::get().dataset.manifest();
+  config.icp.level_prior = true;
+  levelOnWater(config, manifest.water_level_m, manifest.lidar("vlp32c").T_body_sensor.translation().z());
+  config.water_plane = water_plane;
+  return config;
+}
+
+OdometryRun runOdometry(const CloudEdit& edit = {}, const OdometryConfig& config = odometryConfig()) {
   const ShortPass& pass = ShortPass::get();
   const auto& frames = pass.dataset.frames("vlp32c");
   const Trajectory& truth = pass.truth;
   EXPECT_EQ(frames.size(), truth.size());
   EXPECT_GE(frames.size(), 140u);
-  LidarOdometry odometry(odometryConfig());
+  LidarOdometry odometry(config);
   odometry.reset(truth[0].T_map_frame, truth[0].T_map_frame.inverse() * truth[1].T_map_frame);
   OdometryRun run;
   io::LidarCloud cloud;
@@ -99,6 +114,46 @@ TEST(odometry_pipeline, FinalHorizontalErrorAfterFifteenSecondsIsBounded) {
   for (std::size_t i = 1; i < run.frames.size(); ++i) matched += run.frames[i].matched ? 1 : 0;
   EXPECT_EQ(matched, run.frames.size() - 1);  // every sweep after the first is matched
   EXPECT_FALSE(run.frames.front().matched);
+}
+
+/// RMS over the run of the angle between the estimated and the true up axis of the sensor [deg].
+double tiltErrorRmsDeg(const OdometryRun& run) {
+  const Trajectory& truth = ShortPass::get().truth;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < run.frames.size(); ++i) {
+    const Eigen::Vector3d up_est = run.frames[i].T_map_lidar.linear().col(2), up_true = truth[i].T_map_frame.linear().col(2);
+    const double angle = std::acos(std::clamp(up_est.dot(up_true), -1.0, 1.0));
+    sum += angle * angle;
+  }
+  return std::sqrt(sum / static_cast<double>(run.frames.size())) * 180.0 / M_PI;
+}
+
+// The boat rolls and pitches with the waves (+-2.6 deg). Along walls scan matching barely sees it and the
+// level prior only holds the calm attitude; the water plane of each sweep shows it.
+TEST(odometry_pipeline, WaterPlaneTracksRollAndPitch) {
+  const OdometryRun calm = runOdometry({}, levelledConfig(false));
+  const OdometryRun water = runOdometry({}, levelledConfig(true));
+  const Trajectory& truth = ShortPass::get().truth;
+  const double water_level_m = ShortPass::get().dataset.manifest().water_level_m;
+  std::size_t found = 0, plane_ok = 0;
+  for (std::size_t i = 0; i < water.frames.size(); ++i) {
+    const auto& plane = water.frames[i].water;
+    if (!plane) continue;
+    ++found;
+    // The plane itself against the truth: the sensor's height above the water and the up axis it sees.
+    const Eigen::Vector3d up_true = truth[i].T_map_frame.linear().transpose() * Eigen::Vector3d::UnitZ();
+    const double height_true = truth[i].T_map_frame.translation().z() - water_level_m;
+    const double angle_deg = std::acos(std::clamp(plane->up_sensor.dot(up_true), -1.0, 1.0)) * 180.0 / M_PI;
+    plane_ok += std::abs(plane->height_m - height_true) < 0.02 && angle_deg < 0.1 ? 1 : 0;
+  }
+  const double calm_deg = tiltErrorRmsDeg(calm), water_deg = tiltErrorRmsDeg(water);
+  std::printf("[ pipeline ] tilt error RMS: level prior %.3f deg, with the water plane %.3f deg (found in %zu of %zu sweeps); "
+              "max horizontal error %.3f / %.3f m\n", calm_deg, water_deg, found, water.frames.size(), calm.max_error_m, water.max_error_m);
+  EXPECT_GE(found, water.frames.size() * 9 / 10);
+  EXPECT_EQ(plane_ok, found);
+  EXPECT_LT(water_deg, 0.15);
+  EXPECT_GT(calm_deg, 3.0 * water_deg);
+  EXPECT_LT(water.max_error_m, 0.30);  // measured 0.155 m (0.179 m with the calm prior alone)
 }
 
 // 5 % of each sweep's returns become spikes: the same ray at a random range.

@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
   app.add_flag("--point-pairs", point_pairs,
                "point-to-plane: also match map points without a plane point-to-point (off by default: against a local map "
                "they pull towards zero motion along walls)");
-  app.add_flag("!--no-level", level, "no water-level prior (height and tilt of a floating boat)");
+  app.add_flag("!--no-level", level, "no water-level prior and no water plane (height and tilt of a floating boat; docs/odometry.md)");
   CLI11_PARSE(app, argc, argv);
   try {
     config.mode = mode == "conventional" ? rivermap::pipeline::Mode::kConventional : rivermap::pipeline::Mode::kGnssSlam;

@@ -78,7 +78,8 @@ std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry
       odometry.shiftMotionHistory(decided_odom * slipped.inverse());
     }
   }
-  if (!fix_map) return reanchoring.withoutFix(T_map_odom);
+  // The first sweep (no previous pose) has no FIX position yet but is not a gap: the start settles on.
+  if (!fix_map) return previous_odom || config.mode != Mode::kGnssSlam ? reanchoring.withoutFix(T_map_odom) : std::nullopt;
   if (use == positioning::FixUse::kReanchor) return reanchoring.reanchor(stamp_s, *fix_map, decided_odom.translation(), T_map_odom);
   if (use == positioning::FixUse::kSettle) return reanchoring.settle(stamp_s, *fix_map, decided_odom.translation(), T_map_odom);
   return std::nullopt;

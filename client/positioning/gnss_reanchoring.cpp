@@ -4,6 +4,16 @@
 
 namespace rivermap::positioning {
 
+void GnssReanchoring::start(double stamp_s, const Eigen::Vector3d& p_odom_lidar) {
+  last_fix_s_ = stamp_s;
+  last_fix_odom_ = p_odom_lidar;
+  settling_ = true;
+  track_.clear();
+  track_.push_back({p_odom_lidar.head<2>(), p_odom_lidar.head<2>()});
+  track_length_m_ = 0.0;
+  settle_start_s_ = stamp_s;
+}
+
 FixUse GnssReanchoring::use(double stamp_s) const {
   if (stamp_s - last_fix_s_ > settings_.after_gap_s) return FixUse::kReanchor;
   return settling_ ? FixUse::kSettle : FixUse::kSeed;

@@ -33,11 +33,11 @@ class GnssReanchoring {
   explicit GnssReanchoring(const ReanchorSettings& settings = {}) : settings_(settings) {}
 
   /// The odometry starts at a FIX pose (position and baseline heading) at `stamp_s`, odom position
-  /// `p_odom_lidar`: seeding from there.
-  void start(double stamp_s, const Eigen::Vector3d& p_odom_lidar) {
-    last_fix_s_ = stamp_s;
-    last_fix_odom_ = p_odom_lidar;
-  }
+  /// `p_odom_lidar` (the odom frame is the map frame then): settling from there, as after a gap. The first
+  /// FIX epochs' baseline gives the heading to a few tenths of a degree, and the local map built in it kept
+  /// that error for tens of seconds (demo survey: 0.45-0.56 deg over the first 20 s); the fit over the first
+  /// settle_baseline_m of track replaces it.
+  void start(double stamp_s, const Eigen::Vector3d& p_odom_lidar);
   /// What a sweep at `stamp_s` with a FIX-derived position does with it.
   FixUse use(double stamp_s) const;
 

@@ -1,6 +1,7 @@
 // Re-anchoring the odom frame when FIX returns after a cover: the odometry drifted by a rigid error (3 m and
 // 0.8 deg, like the demo's expressway); the first FIX moves the frame in x and y, the settled FIX track gives
-// the yaw, and sweeps in between are neither pulled nor lost. Short gaps, short or slow tracks.
+// the yaw, and sweeps in between are neither pulled nor lost. The start settles the same way. Short gaps,
+// short or slow tracks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -36,7 +37,7 @@ TEST(positioning_reanchoring, FirstFixMovesTheFrameThenTheSettledTrackGivesTheYa
   Exit exit;
   GnssReanchoring r;
   r.start(0.0, Eigen::Vector3d::Zero());
-  EXPECT_EQ(r.use(0.1), FixUse::kSeed);
+  EXPECT_EQ(r.use(0.1), FixUse::kSettle);     // the start settles like a gap's end
   EXPECT_EQ(r.use(5.0), FixUse::kReanchor);  // FIX back after 4.9 s
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T = r.reanchor(5.0, exit.fixAt(5.0), exit.odomAt(5.0), T);
@@ -90,15 +91,44 @@ TEST(positioning_reanchoring, ATrackTooShortForAYawKeepsTheTranslation) {
   EXPECT_EQ(still.use(t), FixUse::kSeed);
 }
 
+// The start pose's heading comes from the first FIX epochs' baseline, a few tenths of a degree off (here 0.5
+// deg): the first 8 m of track settle and fit it, as after a gap, without moving the start in x and y.
+TEST(positioning_reanchoring, TheStartSettlesAndTheFitGivesItsHeading) {
+  Exit start;
+  start.T_map_odom_true = rigid(0.0, 0.0, 0.0087);
+  GnssReanchoring r;
+  r.start(0.0, start.odomAt(0.0));
+  std::optional<Eigen::Isometry3d> fitted;
+  int settling = 0;
+  for (double t = 0.1; t < 10.0 && !fitted; t += 0.1) {
+    ASSERT_EQ(r.use(t), FixUse::kSettle);
+    ++settling;
+    fitted = r.settle(t, start.fixAt(t), start.odomAt(t), Eigen::Isometry3d::Identity());
+  }
+  ASSERT_TRUE(fitted.has_value());
+  EXPECT_GE(settling, 25);
+  EXPECT_LE(settling, 33);
+  EXPECT_NEAR(yawOf(fitted->linear()), 0.0087, 0.004);
+  EXPECT_LT(((*fitted * start.odomAt(0.0)) - start.mapAt(0.0)).head<2>().norm(), 0.05);
+  EXPECT_EQ(r.use(3.5), FixUse::kSeed);
+}
+
 TEST(positioning_reanchoring, ShortGapsKeepSeeding) {
   GnssReanchoring r;
   r.start(0.0, Eigen::Vector3d::Zero());
-  for (double t = 0.1; t < 3.0; t += 0.1) {
-    ASSERT_EQ(r.use(t), FixUse::kSeed);
-    r.seeded(t, Eigen::Vector3d::Zero());
+  // Settle the start on a straight 8 m track first.
+  std::optional<Eigen::Isometry3d> fitted;
+  for (int i = 1; i <= 40 && !fitted; ++i) {
+    const Eigen::Vector3d p(0.25 * i, 0.0, 0.0);
+    fitted = r.settle(0.1 * i, p, p, Eigen::Isometry3d::Identity());
   }
-  EXPECT_EQ(r.use(3.9), FixUse::kSeed);     // 0.9 s without FIX
-  EXPECT_EQ(r.use(4.05), FixUse::kReanchor);  // 1.05 s
+  ASSERT_TRUE(fitted.has_value());
+  for (int i = 33; i <= 60; ++i) {  // seeding up to 6.0 s
+    ASSERT_EQ(r.use(0.1 * i), FixUse::kSeed);
+    r.seeded(0.1 * i, Eigen::Vector3d::Zero());
+  }
+  EXPECT_EQ(r.use(6.9), FixUse::kSeed);       // 0.9 s without FIX
+  EXPECT_EQ(r.use(7.05), FixUse::kReanchor);  // 1.05 s
 }
 
 }  // namespace

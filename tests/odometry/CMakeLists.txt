@@ -27,8 +27,9 @@ set_tests_properties(odometry_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "gnss-
 
 # Regression gates on the tiny survey: the whole GNSS/SLAM chain (simulator -> odometry -> least squares and
 # the paper's offline method -> evaluation). Measured 2026-12-17 (water plane in the odometry, translation
-# edges 0.05 m/m in the adjustment), sampling seeds 1-4: adjusted 0.025 m overall, 0.013-0.014 m short cover,
-# 0.015-0.018 m long cover, 0.025 m vertical; the paper's method 0.029 / 0.015-0.016 / 0.014-0.019 / 0.051 m.
+# edges 0.05 m/m in the adjustment, the start settling), sampling seeds 1-4: adjusted 0.025-0.026 m overall,
+# 0.013-0.014 m short cover, 0.019-0.022 m long cover, 0.025 m vertical; the paper's method 0.027 /
+# 0.014-0.016 / 0.017-0.020 / 0.051 m.
 # The bounds sit about 2 cm above. docs/odometry.md has the figures and the issue's targets.
 set(_tiny "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny")
 # Both passes: the service tests (tests/service) build a map from this survey and sail the navigation pass.

@@ -24,13 +24,13 @@ struct MapBuildConfig {
   double tile_size_m = 50.0;     ///< whole metres (Autoware reads tile corners as integers)
   double voxel_size_m = 0.1;     ///< one point per voxel
   double smoothing_radius_m = 0.15;  ///< a point is the mean of the returns of neighbouring voxels this near (0: centroid)
-  /// Kept band above each pass's water level (the paper's 1.5-2.5 m: the bank walls). Measured 2026-12-17
-  /// on demo: up to 6 m (wall tops, the first storeys behind them, bridge decks) relocalization against the
-  /// ground-truth map succeeds in 99.8 / 100 % instead of 92.0 / 92.4 %, but the map built from the
-  /// least-squares trajectory then lies a median 3.4 cm from the true surfaces instead of 1.9 cm (the high
-  /// points carry more of the trajectory's heading error). docs/relocalization.md.
+  /// Kept band above each pass's water level: 1.5-6 m, the walls, their tops, the first storeys behind them
+  /// and bridge decks (the paper keeps 1.5-2.5 m, `--band 1.5:2.5`). Measured on demo (docs/relocalization.md):
+  /// relocalization against the ground-truth map succeeds in 99.8 / 100 % of the cases with it and in
+  /// 92.0 / 92.4 % with the paper's band, whose bare revetments leave the position along the bank open. The
+  /// high points need a good tilt in the trajectory (the odometry's water plane, docs/odometry.md).
   double band_min_m = 1.5;
-  double band_max_m = 2.5;
+  double band_max_m = 6.0;
   double min_range_m = 2.0;      ///< closer returns are the boat itself
   double max_range_m = 80.0;     ///< farther returns carry more of the pose's rotation error
   int min_points_per_voxel = 2;  ///< voxels with fewer returns are spikes, dropped

@@ -50,7 +50,7 @@ add_test(NAME mapping_cli_help COMMAND rivermap-map --help)
 set_tests_properties(mapping_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "build.*accuracy.*info")
 add_test(NAME mapping_cli_build_help COMMAND rivermap-map build --help)
 set_tests_properties(mapping_cli_build_help PROPERTIES
-  PASS_REGULAR_EXPRESSION "--pass.*--tile-size FLOAT=50.*--band TEXT=1.5:2.5.*--octree-step INT=4.*What the build does")
+  PASS_REGULAR_EXPRESSION "--pass.*--tile-size FLOAT=50.*--band TEXT=1.5:6.0.*--octree-step INT=4.*What the build does")
 add_test(NAME mapping_cli_missing_pass
   COMMAND rivermap-map build --pass "${CMAKE_CURRENT_BINARY_DIR}/no_such_pass:ground-truth" -o "${_maps}/never")
 set_tests_properties(mapping_cli_missing_pass PROPERTIES PASS_REGULAR_EXPRESSION "no_such_pass: no such pass folder")

@@ -32,8 +32,9 @@ constexpr const char* kBuildFooter =
     "  1. each sweep of each pass (in time order) is moved into the map frame with the trajectory, each return with\n"
     "     the pose at its own firing time (deskew; poses interpolated between the trajectory's samples). Sweeps the\n"
     "     trajectory does not cover (gap >= 0.25 s) are skipped; a trajectory covering under half of them is refused.\n"
-    "  2. returns within [water + band min, water + band max] of their pass are kept (the paper's 1.5-2.5 m band:\n"
-    "     walls and piers, no water, no decks overhead), between --min-range and --max-range of the sensor.\n"
+    "  2. returns within [water + band min, water + band max] of their pass are kept (1.5-6 m: walls, piers, wall\n"
+    "     tops, the first storeys behind them, bridge decks; no water; the paper keeps 1.5-2.5 m), between\n"
+    "     --min-range and --max-range of the sensor.\n"
     "  3. one point per --voxel: the mean of the returns of the neighbouring voxels within --smoothing of its\n"
     "     centroid (averages the range noise without the bias voxel faces give a plain centroid); voxels with\n"
     "     fewer than --min-points returns are spikes or mixed pixels and dropped.\n"
@@ -49,7 +50,7 @@ struct BuildOptions {
   std::vector<std::string> passes;
   std::string trajectory;
   std::string out;
-  std::string band = "1.5:2.5";
+  std::string band = "1.5:6.0";
   bool quiet = false;
   bool keep_transients = false;
   mapping::MapBuildConfig config;
@@ -155,7 +156,7 @@ int main(int argc, char** argv) {
   build->add_option("--smoothing", c.smoothing_radius_m,
                     "a point is the mean of the returns of neighbouring voxels this near [m] (0: plain centroid)")
       ->capture_default_str();
-  build->add_option("--band", b.band, "MIN:MAX kept height above each pass's water level [m] (paper: 1.5:2.5)")
+  build->add_option("--band", b.band, "MIN:MAX kept height above each pass's water level [m] (the paper's: 1.5:2.5)")
       ->capture_default_str();
   build->add_option("--lidar", c.lidar, "LiDAR of the passes (default: each pass's first, the horizontal VLP-32C in the simulator)");
   build->add_option("--min-range", c.min_range_m, "drop returns closer than this [m] (the boat itself)")->capture_default_str();

@@ -5,11 +5,15 @@
 namespace rivermap::positioning {
 
 void GnssReanchoring::start(double stamp_s, const Eigen::Vector3d& p_odom_lidar) {
+  beginSettling(stamp_s, p_odom_lidar, p_odom_lidar);  // the odom frame is the map frame at the start
+}
+
+void GnssReanchoring::beginSettling(double stamp_s, const Eigen::Vector3d& p_map_lidar, const Eigen::Vector3d& p_odom_lidar) {
   last_fix_s_ = stamp_s;
   last_fix_odom_ = p_odom_lidar;
   settling_ = true;
   track_.clear();
-  track_.push_back({p_odom_lidar.head<2>(), p_odom_lidar.head<2>()});
+  track_.push_back({p_map_lidar.head<2>(), p_odom_lidar.head<2>()});
   track_length_m_ = 0.0;
   settle_start_s_ = stamp_s;
 }
@@ -23,13 +27,7 @@ Eigen::Isometry3d GnssReanchoring::reanchor(double stamp_s, const Eigen::Vector3
                                             const Eigen::Vector3d& p_odom_lidar, const Eigen::Isometry3d& T_map_odom) {
   Eigen::Isometry3d out = T_map_odom;
   out.translation().head<2>() += (p_map_lidar - T_map_odom * p_odom_lidar).head<2>();
-  last_fix_s_ = stamp_s;
-  last_fix_odom_ = p_odom_lidar;
-  settling_ = true;
-  track_.clear();
-  track_.push_back({p_map_lidar.head<2>(), p_odom_lidar.head<2>()});
-  track_length_m_ = 0.0;
-  settle_start_s_ = stamp_s;
+  beginSettling(stamp_s, p_map_lidar, p_odom_lidar);
   return out;
 }
 

@@ -64,6 +64,8 @@ class GnssReanchoring {
     Eigen::Vector2d map, odom;
   };
   Eigen::Isometry3d fit(const Eigen::Isometry3d& T_map_odom) const;
+  /// A new FIX track from this pair on: collected, not pulled, until it settles.
+  void beginSettling(double stamp_s, const Eigen::Vector3d& p_map_lidar, const Eigen::Vector3d& p_odom_lidar);
 
   ReanchorSettings settings_;
   double last_fix_s_ = -1e300;

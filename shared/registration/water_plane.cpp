@@ -7,14 +7,6 @@
 
 namespace rivermap::registration {
 
-namespace {
-
-std::uint64_t columnKey(double x, double y, double size_m) {
-  const auto cx = static_cast<std::int64_t>(std::floor(x / size_m)), cy = static_cast<std::int64_t>(std::floor(y / size_m));
-  return (static_cast<std::uint64_t>(cx + (1 << 30)) << 32) | static_cast<std::uint64_t>(cy + (1 << 30));
-}
-
-}  // namespace
 
 std::optional<WaterPlane> WaterPlaneFinder::find(const std::vector<Eigen::Vector3d>& points_sensor,
                                                  const Eigen::Vector3d& up_sensor_guess, double height_guess_m) {
@@ -22,25 +14,30 @@ std::optional<WaterPlane> WaterPlaneFinder::find(const std::vector<Eigen::Vector
   if (!up_sensor_guess.allFinite() || up_sensor_guess.norm() < 1e-9 || !std::isfinite(height_guess_m)) return std::nullopt;
   // The guessed level frame: the predicted up axis turned onto z, origin at the sensor.
   const Eigen::Matrix3d Q = Eigen::Quaterniond::FromTwoVectors(up_sensor_guess.normalized(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  // Columns (c.column_m square, over +-max_range_m) that hold structure above the water.
+  const int side = static_cast<int>(std::ceil(2.0 * c.max_range_m / c.column_m));
+  structure_.assign(static_cast<std::size_t>(side) * static_cast<std::size_t>(side), 0);
+  const auto column = [&](const Eigen::Vector3d& q) {
+    const int ix = std::clamp(static_cast<int>((q.x() + c.max_range_m) / c.column_m), 0, side - 1);
+    const int iy = std::clamp(static_cast<int>((q.y() + c.max_range_m) / c.column_m), 0, side - 1);
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(side) + static_cast<std::size_t>(ix);
+  };
   candidates_.clear();
-  candidate_columns_.clear();
-  structure_columns_.clear();
   const double r2_min = c.min_range_m * c.min_range_m, r2_max = c.max_range_m * c.max_range_m;
+  // The tilt is a few degrees at most: a point beyond this in the sensor frame is beyond max_range_m level.
+  const double r2_reach = 1.01 * r2_max + 1.0;
   for (const Eigen::Vector3d& p : points_sensor) {
+    if (!(p.head<2>().squaredNorm() <= r2_reach)) continue;  // also drops NaN
     Eigen::Vector3d q = Q * p;
     const double r2 = q.head<2>().squaredNorm();
-    if (!(r2 >= r2_min && r2 <= r2_max)) continue;  // also drops NaN
+    if (!(r2 >= r2_min && r2 <= r2_max)) continue;
     q.z() += height_guess_m;  // height above the expected water surface
-    if (q.z() >= c.structure_min_m && q.z() <= c.structure_max_m) structure_columns_.push_back(columnKey(q.x(), q.y(), c.column_m));
-    else if (std::abs(q.z()) <= c.slab_m) {
-      candidates_.push_back(q);
-      candidate_columns_.push_back(columnKey(q.x(), q.y(), c.column_m));
-    }
+    if (q.z() >= c.structure_min_m && q.z() <= c.structure_max_m) structure_[column(q)] = 1;
+    else if (std::abs(q.z()) <= c.slab_m) candidates_.push_back(q);
   }
-  std::sort(structure_columns_.begin(), structure_columns_.end());
   std::size_t kept = 0;
   for (std::size_t i = 0; i < candidates_.size(); ++i)
-    if (!std::binary_search(structure_columns_.begin(), structure_columns_.end(), candidate_columns_[i])) candidates_[kept++] = candidates_[i];
+    if (!structure_[column(candidates_[i])]) candidates_[kept++] = candidates_[i];
   candidates_.resize(kept);
   if (candidates_.size() < c.min_points) return std::nullopt;
 

@@ -58,7 +58,7 @@ class WaterPlaneFinder {
  private:
   WaterPlaneConfig config_;
   std::vector<Eigen::Vector3d> candidates_;  ///< in the guessed level frame: x, y horizontal, z above the water
-  std::vector<std::uint64_t> structure_columns_, candidate_columns_;
+  std::vector<std::uint8_t> structure_;  ///< per column: structure above the water seen there
   std::uint64_t random_state_ = 0x853C49E6748FEA9Bull;
 };
 

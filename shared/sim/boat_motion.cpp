@@ -13,7 +13,6 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kKnot_mps = 1852.0 / 3600.0;
 constexpr double kRate_hz = 200.0;
-constexpr double kBrake_mps2 = 0.25, kAccelerate_mps2 = 0.15;
 
 // A smooth bounded signal: two sinusoids with random phases. Its peak rate is 2 pi sum(a_i / T_i).
 struct Wave {
@@ -71,61 +70,94 @@ Route buildRoute(const World& world, const PassConfig& pass) {
   return route;
 }
 
+namespace {
+
+// The speed along the route over time: cruise within the pass's range, a rest before leaving, stops with a
+// slow turn on the spot, and acceleration / braking limits. One step per simulation tick.
+class SpeedGovernor {
+ public:
+  SpeedGovernor(const PassConfig& pass, double route_length_m, std::mt19937_64& rng)
+      : pass_(pass), length_m_(route_length_m), stops_(pass.stops),
+        v_mid_(0.5 * (pass.speed_kn[0] + pass.speed_kn[1]) * kKnot_mps),
+        v_amp_(0.5 * (pass.speed_kn[1] - pass.speed_kn[0]) * kKnot_mps),
+        cruise_(randomWave(rng, 0.7, 60.0, 120.0, 0.3, 20.0, 40.0)),  // in [-1, 1]
+        v_(pass.start_speed_kn < 0.0 ? v_mid_ : pass.start_speed_kn * kKnot_mps) {
+    std::sort(stops_.begin(), stops_.end(), [](const auto& a, const auto& b) { return a.at_fraction < b.at_fraction; });
+  }
+
+  /// Advances to time t at route position s; returns the speed [m/s] and sets the turn on the spot [rad].
+  double step(double t, double s, double dt, double& turn_rad) {
+    turn_rad = 0.0;
+    if (t < pass_.rest_s) return v_ = 0.0;
+    double target_v = v_mid_ + v_amp_ * cruise_(t);
+    if (next_stop_ < stops_.size()) {
+      const StopConfig& stop = stops_[next_stop_];
+      if (stop_elapsed_s_ >= 0.0) {
+        stop_elapsed_s_ += dt;
+        // Slow turn on the spot: out over the first half of the stop, back over the second.
+        turn_rad = stop.turn_deg * kDeg * std::sin(M_PI * std::clamp(stop_elapsed_s_ / stop.duration_s, 0.0, 1.0));
+        if (stop_elapsed_s_ >= stop.duration_s) stop_elapsed_s_ = -1.0, ++next_stop_;
+        return v_ = 0.0;
+      }
+      const double stop_s = stop.at_fraction * length_m_;
+      if (stop_s - s <= v_ * v_ / (2.0 * pass_.braking_mps2)) {
+        target_v = 0.0;
+        if (v_ < 0.05 || s >= stop_s) {
+          stop_elapsed_s_ = 0.0;
+          return v_ = 0.0;
+        }
+      }
+    }
+    const double max_dv = (target_v < v_ ? pass_.braking_mps2 : pass_.acceleration_mps2) * dt;
+    v_ += std::clamp(target_v - v_, -max_dv, max_dv);
+    return v_;
+  }
+
+ private:
+  const PassConfig& pass_;
+  double length_m_;
+  std::vector<StopConfig> stops_;
+  double v_mid_, v_amp_;
+  Wave cruise_;
+  double v_;
+  std::size_t next_stop_ = 0;
+  double stop_elapsed_s_ = -1.0;  // < 0: not stopped
+};
+
+}  // namespace
+
 BoatTrajectory BoatTrajectory::generate(const Route& route, const PassConfig& pass, double start_stamp_s, unsigned seed) {
   std::mt19937_64 rng(seed);
   const double length = route.path.length_m();
-  const double v_mid = 0.5 * (pass.speed_kn[0] + pass.speed_kn[1]) * kKnot_mps;
-  const double v_amp = 0.5 * (pass.speed_kn[1] - pass.speed_kn[0]) * kKnot_mps;
-  const Wave cruise = randomWave(rng, 0.7, 60.0, 120.0, 0.3, 20.0, 40.0);      // in [-1, 1]
+  SpeedGovernor speed(pass, length, rng);
   const Wave wander = randomWave(rng, 0.65, 160.0, 300.0, 0.35, 50.0, 90.0);   // over distance, in [-1, 1]
   // Roll/pitch: <= 2.6 deg with a peak rate of ~1.4 deg/s (0.28 deg per 0.2 s), as the paper observed.
   const Wave roll = randomWave(rng, 1.9 * kDeg, 17.0, 22.0, 0.7 * kDeg, 9.0, 12.0);
   const Wave pitch = randomWave(rng, 1.6 * kDeg, 18.0, 24.0, 0.6 * kDeg, 9.0, 13.0);
   const Wave yaw_wiggle = randomWave(rng, 1.2 * kDeg, 20.0, 35.0, 0.4 * kDeg, 8.0, 12.0);
+  // Crab: drawn after the others, so a pass without crab keeps the motion it had before crab existed.
+  const Wave crab_wave = randomWave(rng, 0.7, 60.0, 120.0, 0.3, 40.0, 60.0);  // in [-1, 1]
+  const double crab_mid = 0.5 * (pass.crab_deg[0] + pass.crab_deg[1]) * kDeg;
+  const double crab_amp = 0.5 * (pass.crab_deg[1] - pass.crab_deg[0]) * kDeg;
 
-  std::vector<StopConfig> stops = pass.stops;
-  std::sort(stops.begin(), stops.end(), [](const auto& a, const auto& b) { return a.at_fraction < b.at_fraction; });
-  size_t next_stop = 0;
-  double stop_elapsed = -1.0;  // < 0: not stopped
-
+  const auto body_xy = [&](double at) {
+    return Eigen::Vector2d(route.path.pointAt(at) +
+                           pass.lateral_wander_fraction * route.widthAt(at) * wander(at) * route.path.normalAt(at));
+  };
   BoatTrajectory trajectory;
   const double dt = 1.0 / kRate_hz;
-  double s = 0.0, v = v_mid, t = 0.0;
+  double s = 0.0, t = 0.0;
   while (s < length) {
-    const double cruise_v = v_mid + v_amp * cruise(t);
-    double target_v = cruise_v, turn_rad = 0.0;
-    if (next_stop < stops.size()) {
-      const StopConfig& stop = stops[next_stop];
-      const double stop_s = stop.at_fraction * length;
-      if (stop_elapsed >= 0.0) {
-        target_v = 0.0;
-        v = 0.0;
-        stop_elapsed += dt;
-        // Slow turn on the spot: out over the first half of the stop, back over the second.
-        const double u = stop_elapsed / stop.duration_s;
-        turn_rad = stop.turn_deg * kDeg * std::sin(M_PI * std::clamp(u, 0.0, 1.0));
-        if (stop_elapsed >= stop.duration_s) stop_elapsed = -1.0, ++next_stop;
-      } else if (stop_s - s <= v * v / (2.0 * kBrake_mps2)) {
-        target_v = 0.0;
-        if (v < 0.05 || s >= stop_s) stop_elapsed = 0.0, v = 0.0;
-      }
-    }
-    if (stop_elapsed < 0.0) {
-      const double max_dv = (target_v < v ? kBrake_mps2 : kAccelerate_mps2) * dt;
-      v += std::clamp(target_v - v, -max_dv, max_dv);
-    }
-    const double half_width = 0.5 * route.widthAt(s);
-    const double amplitude = pass.lateral_wander_fraction * 2.0 * half_width;
+    double turn_rad = 0.0;
+    const double v = speed.step(t, s, dt, turn_rad);
+    const double amplitude = pass.lateral_wander_fraction * route.widthAt(s);
     const double lateral_slope = amplitude * (wander(s + 0.5) - wander(s - 0.5));
-    const auto body_xy = [&](double at) {
-      return Eigen::Vector2d(route.path.pointAt(at) + pass.lateral_wander_fraction * route.widthAt(at) * wander(at) *
-                                                          route.path.normalAt(at));
-    };
-    const Eigen::Vector2d xy = body_xy(s);
     // Metres over ground per metre of route: the wander and bends stretch the path, and v is the boat's speed.
     const double s_a = std::max(0.0, s - 0.5), s_b = std::min(length, s + 0.5);
     const double stretch = s_b - s_a > 1e-6 ? (body_xy(s_b) - body_xy(s_a)).norm() / (s_b - s_a) : 1.0;
-    const double yaw = route.path.headingAt(s) + std::atan(lateral_slope) + yaw_wiggle(t) + turn_rad;
+    const double crab_rad = crab_mid + crab_amp * crab_wave(t);
+    const double yaw = route.path.headingAt(s) + std::atan(lateral_slope) + yaw_wiggle(t) + turn_rad + crab_rad;
+    const Eigen::Vector2d xy = body_xy(s);
 
     BoatSample sample;
     sample.stamp_s = start_stamp_s + t;
@@ -135,6 +167,7 @@ BoatTrajectory BoatTrajectory::generate(const Route& route, const PassConfig& pa
                          Eigen::AngleAxisd(roll(t), Eigen::Vector3d::UnitX());
     sample.travelled_m = s;
     sample.speed_mps = v;
+    sample.crab_rad = crab_rad;
     trajectory.samples_.push_back(sample);
     s += v * dt / std::max(stretch, 0.1);
     t += dt;

@@ -1,6 +1,7 @@
 #pragma once
-// The boat's true motion over a pass: along the route at 4.6-5.4 kn with lateral wander, gentle yaw, roll and
-// pitch within +-3 deg (at most 0.3 deg per 0.2 s), stops and slow turns on the spot. Sampled at 200 Hz and
+// The boat's true motion over a pass: along the route at the pass's speeds (from rest or under way) with
+// lateral wander, gentle yaw, a crab angle, roll and pitch within +-3 deg (at most 0.3 deg per 0.2 s), stops
+// and slow turns on the spot. Sampled at 200 Hz and
 // interpolated, so every LiDAR firing gets its own pose.
 #include <Eigen/Geometry>
 #include <vector>
@@ -25,6 +26,7 @@ struct BoatSample {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   double travelled_m = 0.0;  ///< along the route
   double speed_mps = 0.0;
+  double crab_rad = 0.0;     ///< the configured heading minus course over ground (without the yaw wiggle)
 };
 
 class BoatTrajectory {

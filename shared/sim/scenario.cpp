@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <initializer_list>
 
 #include "shared/core/input_error.hpp"
@@ -192,6 +194,7 @@ RouteLeg parseLeg(const json& j, const std::string& where) {
 
 PassConfig parsePass(const json& j, const std::string& where) {
   const Fields f(j, where, {"name", "start_utc", "direction", "route", "water_level_m", "stops", "speed_kn",
+                            "start_speed_kn", "rest_s", "acceleration_mps2", "braking_mps2", "crab_deg",
                             "lateral_wander_fraction", "moored_boats_moved_fraction",
                             "moored_boats_removed_fraction"});
   PassConfig p;
@@ -202,12 +205,24 @@ PassConfig parsePass(const json& j, const std::string& where) {
   f.get("water_level_m", p.water_level_m);
   f.getList("stops", p.stops, parseStop);
   f.get("speed_kn", p.speed_kn);
+  f.get("start_speed_kn", p.start_speed_kn);
+  f.get("rest_s", p.rest_s);
+  f.get("acceleration_mps2", p.acceleration_mps2);
+  f.get("braking_mps2", p.braking_mps2);
+  f.get("crab_deg", p.crab_deg);
   f.get("lateral_wander_fraction", p.lateral_wander_fraction);
   f.get("moored_boats_moved_fraction", p.moored_boats_moved_fraction);
   f.get("moored_boats_removed_fraction", p.moored_boats_removed_fraction);
   if (p.name.empty()) throw InputError(f.at("name") + ": required");
   if (p.route.empty()) throw InputError(f.at("route") + ": at least one leg is required");
   requirePositive(p.speed_kn[0], f.at("speed_kn"));
+  requirePositive(p.acceleration_mps2, f.at("acceleration_mps2"));
+  requirePositive(p.braking_mps2, f.at("braking_mps2"));
+  if (p.rest_s < 0.0) throw InputError(f.at("rest_s") + ": must not be negative, got " + std::to_string(p.rest_s));
+  if (p.rest_s > 0.0 && p.start_speed_kn != 0.0)
+    throw InputError(f.at("rest_s") + ": a rest before leaving needs start_speed_kn 0 (from rest)");
+  if (std::max(std::abs(p.crab_deg[0]), std::abs(p.crab_deg[1])) > 30.0)
+    throw InputError(f.at("crab_deg") + ": more than 30 deg of crab is not sailing");
   return p;
 }
 

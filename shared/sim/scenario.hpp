@@ -74,6 +74,14 @@ struct PassConfig {
   double water_level_m = 0.0;          ///< map-frame height of the water surface
   std::vector<StopConfig> stops;
   Range speed_kn{4.6, 5.4};
+  /// Speed at the first sample [kn]: negative = already under way at the cruise speed; 0 = from rest.
+  double start_speed_kn = -1.0;
+  double rest_s = 0.0;                 ///< standing still before leaving (e.g. at a pontoon) [s]
+  double acceleration_mps2 = 0.15;     ///< the fastest speed-up [m/s^2]
+  double braking_mps2 = 0.25;          ///< the fastest slow-down (also into stops) [m/s^2]
+  /// Heading minus course over ground (a current or wind across the boat) [deg]: varies slowly (periods of
+  /// 40-120 s) within the range; [0, 0] = the bow points along the course (but for the small yaw wiggle).
+  Range crab_deg{0.0, 0.0};
   double lateral_wander_fraction = 0.12;  ///< of the river width, amplitude of the side-to-side drift
   double moored_boats_moved_fraction = 0.0;
   double moored_boats_removed_fraction = 0.0;

@@ -162,5 +162,55 @@ TEST(sim_boat_motion, InterpolationBetweenSamples) {
   EXPECT_NEAR((m.boat.velocity_mps(t) - (s[501].position_m - s[500].position_m) * 200.0).norm(), 0.0, 1e-9);
 }
 
+
+// A boat leaving its pontoon: at rest for rest_s (heading and position held but for the waves), then up to
+// the cruise speed no faster than acceleration_mps2, where the pass says. Speeds from finite differences.
+TEST(sim_boat_motion, AStartFromRestWaitsThenAcceleratesAtTheConfiguredRate) {
+  const Route route = test::straightRoute({0.0, 0.0}, {400.0, 0.0}, 30.0);
+  PassConfig pass = test::simplePass();
+  pass.start_speed_kn = 0.0;
+  pass.rest_s = 5.0;
+  pass.acceleration_mps2 = 0.5;
+  pass.speed_kn = {7.7, 7.8};  // 4 m/s
+  const BoatTrajectory boat = BoatTrajectory::generate(route, pass, 1000.0, 3u);
+  const auto speed = [&](double t) {
+    return (boat.T_map_body(t + 0.05).translation() - boat.T_map_body(t - 0.05).translation()).head<2>().norm() / 0.1;
+  };
+  for (double t = 1000.1; t < 1004.9; t += 0.5) EXPECT_LT(speed(t), 1e-9) << "t " << t - 1000.0;
+  EXPECT_NEAR(speed(1007.0), 1.0, 0.1);   // 2 s after leaving at 0.5 m/s^2
+  EXPECT_NEAR(speed(1011.0), 3.0, 0.1);
+  EXPECT_NEAR(speed(1015.0), 3.98, 0.05);  // cruising from 13 s
+  double worst_acceleration = 0.0;
+  for (double t = 1000.2; t < 1030.0; t += 0.1) worst_acceleration = std::max(worst_acceleration, std::abs(speed(t + 0.1) - speed(t)) / 0.1);
+  EXPECT_LT(worst_acceleration, 0.55);
+  // Under way by default: the first samples already move at the cruise speed.
+  const BoatTrajectory under_way = BoatTrajectory::generate(route, test::simplePass(), 1000.0, 3u);
+  EXPECT_GT(under_way.samples().front().speed_mps, 4.6 * test::kKnot_mps);
+}
+
+// A crabbing boat points 3-5 deg off its course over ground the whole pass; without crab_deg the bow follows
+// the course but for the yaw wiggle (under 2 deg).
+TEST(sim_boat_motion, ACrabbingBoatsHeadingDiffersFromItsCourse) {
+  const Route route = test::straightRoute({0.0, 0.0}, {600.0, 0.0}, 30.0);
+  PassConfig pass = test::simplePass();
+  pass.lateral_wander_fraction = 0.0;
+  const auto crabOf = [&](const BoatTrajectory& boat) {
+    std::vector<double> crab_deg;
+    for (double t = boat.startStamp() + 1.0; t < boat.endStamp() - 1.0; t += 0.5) {
+      const Eigen::Vector3d v = boat.velocity_mps(t);
+      const double course = std::atan2(v.y(), v.x());
+      crab_deg.push_back(std::remainder(test::yawOf(boat.T_map_body(t).linear()) - course, 2.0 * M_PI) / test::kDeg);
+    }
+    return crab_deg;
+  };
+  for (double c : crabOf(BoatTrajectory::generate(route, pass, 0.0, 9u))) EXPECT_LT(std::abs(c), 2.0);
+  pass.crab_deg = {3.0, 5.0};
+  double lo = 90.0, hi = -90.0;
+  for (double c : crabOf(BoatTrajectory::generate(route, pass, 0.0, 9u))) lo = std::min(lo, c), hi = std::max(hi, c);
+  EXPECT_GT(lo, 3.0 - 1.7);  // the yaw wiggle rides on the crab
+  EXPECT_LT(hi, 5.0 + 1.7);
+  EXPECT_GT(hi - lo, 1.0);   // it varies
+}
+
 }  // namespace
 }  // namespace rivermap::sim

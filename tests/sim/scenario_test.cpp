@@ -36,6 +36,11 @@ TEST(sim_scenario, NamedScenariosLoad) {
   EXPECT_EQ(demo.world.reaches.size(), 2u);
   EXPECT_EQ(demo.world.reaches[1].joins, "main");
   EXPECT_EQ(demo.world.bridges.size(), 5u);
+  const ScenarioConfig starts = loadScenario("starts");
+  ASSERT_EQ(starts.passes.size(), 4u);
+  EXPECT_DOUBLE_EQ(starts.passes[0].start_speed_kn, 0.0);
+  EXPECT_DOUBLE_EQ(starts.passes[0].rest_s, 5.0);
+  EXPECT_DOUBLE_EQ(starts.passes[3].crab_deg[1], 5.0);
   // The minimal text is valid (so the mistakes below are the only problem).
   EXPECT_NO_THROW(parseScenarioJson(scenarioWith(""), "t.json"));
 }
@@ -56,6 +61,10 @@ TEST(sim_scenario, WrongTypeIsNamed) {
   EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("stops": {"at_fraction": 0.5}, )"), "t.json"); }),
                   "stops");
   EXPECT_CONTAINS(errorOf([] { parseScenarioJson("{\"world\": [1, 2", "t.json"); }), "t.json");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("rest_s": 5, )"), "t.json"); }), "start_speed_kn 0");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("acceleration_mps2": 0, )"), "t.json"); }),
+                  "passes[0].acceleration_mps2");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("crab_deg": [0, 40], )"), "t.json"); }), "crab_deg");
 }
 
 TEST(sim_scenario, MissingRequiredFieldsAreNamed) {

@@ -39,7 +39,7 @@ std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry
   if (fix_map) {
     const Eigen::Vector3d predicted_map = T_map_odom * odometry.predict(stamp_s).translation();
     const bool continuous = reanchoring.use(stamp_s) != positioning::FixUse::kReanchor;
-    if (!fix_gate.accept(stamp_s, *fix_map, predicted_map, T_map_odom * previous_odom->translation(), continuous)) {
+    if (!fix_gate.accept(stamp_s, *fix_map, predicted_map, continuous)) {
       fix_map.reset();  // a wrong fix: this sweep goes on as without FIX
       log.fix_refused = true;
     }

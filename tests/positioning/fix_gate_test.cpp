@@ -1,7 +1,7 @@
 // The online wrong-FIX gate on a boat sailing straight at 3 m/s, 10 Hz sweeps, FIX noise 1.5 cm: a wrong fix
 // (0.32 m off for 4 s, the simulator's kind) is refused from its first sweep to its last and taken again
-// right after; a slipped match does not make a good FIX look wrong; a disagreement that lasts is the
-// odometry's, and a FIX after a gap is not judged.
+// right after; neither a slipped match, nor an odometry that jumps, nor one stuck at zero while the boat
+// leaves its pontoon makes a good FIX look wrong; a FIX after a gap is not judged.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -35,8 +35,8 @@ TEST(positioning_fix_gate, AWrongFixIsRefusedFromItsJumpToItsEnd) {
     const bool wrong = t > 9.95 && t < 14.05;
     // The odometry runs free while refusing and drifts 2 cm/s along the track.
     const Eigen::Vector3d drift = gate.refusing() ? Eigen::Vector3d(0.02 * 0.1, 0.0, 0.0) : Eigen::Vector3d::Zero();
-    const Eigen::Vector3d previous = Boat::truthAt(t - 0.1), predicted = Boat::truthAt(t) + drift;
-    const bool ok = gate.accept(t, boat.fixAt(t) + wrongOffsetAt(t, 10.0, 14.0), predicted, previous, true);
+    const Eigen::Vector3d predicted = Boat::truthAt(t) + drift;
+    const bool ok = gate.accept(t, boat.fixAt(t) + wrongOffsetAt(t, 10.0, 14.0), predicted, true);
     if (wrong && ok) ++accepted_inside;
     if (wrong && !ok) ++refused_inside;
     if (!wrong && !ok) ++refused_outside;
@@ -58,38 +58,43 @@ TEST(positioning_fix_gate, ASlippedMatchDoesNotRefuseAGoodFix) {
     const Eigen::Vector3d slip = k == 50 ? Eigen::Vector3d(0.6, -0.2, 0.0) : Eigen::Vector3d::Zero();
     const Eigen::Vector3d previous = Boat::truthAt(t - 0.1) + slip;
     const Eigen::Vector3d predicted = previous + (Boat::truthAt(t) - Boat::truthAt(t - 0.1));
-    EXPECT_TRUE(gate.accept(t, boat.fixAt(t), predicted, previous, true)) << "t " << t;
+    EXPECT_TRUE(gate.accept(t, boat.fixAt(t), predicted, true)) << "t " << t;
   }
 }
 
-TEST(positioning_fix_gate, ADisagreementThatLastsIsTheOdometrysAndEndsTheRefusal) {
+TEST(positioning_fix_gate, AnOdometryThatJumpsDoesNotRefuseAGoodFix) {
   Boat boat;
-  FixGate gate;  // max_refuse_s 8
-  double refused_until = 0.0;
+  FixGate gate;
   for (int k = 1; k < 300; ++k) {
     const double t = 0.1 * k;
-    // From 5 s the odometry is 0.5 m off and stays there; the FIX is right.
+    // From 5 s the odometry is 0.5 m off and stays there; the FIX is right and its track smooth.
     const Eigen::Vector3d odometry_error = t >= 5.0 ? Eigen::Vector3d(0.4, 0.3, 0.0) : Eigen::Vector3d::Zero();
-    const Eigen::Vector3d previous = Boat::truthAt(t - 0.1) + (t - 0.1 >= 5.0 ? odometry_error : Eigen::Vector3d::Zero());
-    const Eigen::Vector3d predicted = Boat::truthAt(t) + odometry_error;
-    // The FIX jumps against the odometry when the odometry jumps (the step test cannot tell which moved).
-    if (!gate.accept(t, boat.fixAt(t), predicted, previous, true)) refused_until = t;
+    EXPECT_TRUE(gate.accept(t, boat.fixAt(t), Boat::truthAt(t) + odometry_error, true)) << "t " << t;
   }
-  EXPECT_GT(refused_until, 12.0);
-  EXPECT_LE(refused_until, 13.05);  // 8 s after the start of the refusal, then the FIX wins
-  EXPECT_FALSE(gate.refusing());
+}
+
+TEST(positioning_fix_gate, AStuckOdometryDoesNotRefuseABoatLeavingItsPontoon) {
+  std::mt19937 rng{5};
+  std::normal_distribution<double> noise{0.0, 0.015};
+  FixGate gate;
+  // From rest, 0.5 m/s^2 up to 4 m/s; the odometry holds its forward axis at zero motion.
+  const auto along_m = [](double t) { return t < 8.0 ? 0.25 * t * t : 16.0 + 4.0 * (t - 8.0); };
+  for (int k = 0; k < 150; ++k) {
+    const double t = 0.1 * k;
+    const Eigen::Vector3d fix(along_m(t) + noise(rng), noise(rng), 1.8);
+    EXPECT_TRUE(gate.accept(t, fix, Eigen::Vector3d(0.0, 0.0, 1.8), true)) << "t " << t;
+  }
 }
 
 TEST(positioning_fix_gate, AFixAfterAGapIsNotJudged) {
   Boat boat;
   FixGate gate;
-  gate.accept(1.0, boat.fixAt(1.0), Boat::truthAt(1.0), Boat::truthAt(0.9), true);
+  gate.accept(1.0, boat.fixAt(1.0), Boat::truthAt(1.0), true);
   gate.noFix();
   // 30 s later, 2 m from where the drifting odometry puts the boat: the caller re-anchors on it.
-  EXPECT_TRUE(gate.accept(31.0, boat.fixAt(31.0) + Eigen::Vector3d(2.0, 0.0, 0.0), Boat::truthAt(31.0),
-                          Boat::truthAt(30.9), false));
-  EXPECT_TRUE(gate.accept(31.1, boat.fixAt(31.1) + Eigen::Vector3d(2.0, 0.0, 0.0), Boat::truthAt(31.1) + Eigen::Vector3d(2.0, 0.0, 0.0),
-                          Boat::truthAt(31.0) + Eigen::Vector3d(2.0, 0.0, 0.0), true));
+  EXPECT_TRUE(gate.accept(31.0, boat.fixAt(31.0) + Eigen::Vector3d(2.0, 0.0, 0.0), Boat::truthAt(31.0), false));
+  EXPECT_TRUE(gate.accept(31.1, boat.fixAt(31.1) + Eigen::Vector3d(2.0, 0.0, 0.0),
+                          Boat::truthAt(31.1) + Eigen::Vector3d(2.0, 0.0, 0.0), true));
   EXPECT_FALSE(gate.refusing());
 }
 

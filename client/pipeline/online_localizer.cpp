@@ -65,7 +65,8 @@ OnlineStep OnlineLocalizer::step(const io::LidarCloud& cloud, double stamp_s) {
   corrector_.addOdometry(stamp_s, decided);
   // GNSS back after a gap moves the odom frame as a shore correction would (and pins the pose).
   if (reanchored) corrector_.anchorAt(stamp_s, *reanchored * decided);
-  out.T_map_lidar = corrector_.mapPose(decided);
+  // While the FIX track settles, its fit so far places the boat better than the start's course-for-heading.
+  out.T_map_lidar = reanchoring_.refined(corrector_.T_map_odom()).value_or(corrector_.T_map_odom()) * decided;
   // An RTK FIX pins the pose: the boat's uncertainty starts again from here.
   if (out.seeded_by_gnss) corrector_.resetUncertaintyAt(stamp_s);
   previous_odom_ = decided;

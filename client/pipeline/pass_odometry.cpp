@@ -87,13 +87,14 @@ std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry
 
 namespace {
 
-/// Adds the sweep to the map at the decided odom pose and records it, in the map and in the odom frame.
+/// Adds the sweep to the map at the decided odom pose and records it, in the map frame (through the settling
+/// track's fit so far, when there is one) and in the odom frame.
 void finishSweep(odometry::LidarOdometry& odometry, FrameLog& log, const Eigen::Isometry3d& decided_odom,
-                 const Eigen::Isometry3d& T_map_odom, PassOdometryResult& result) {
+                 const Eigen::Isometry3d& T_map_odom_reported, PassOdometryResult& result) {
   odometry.integrate(log.stamp_s, decided_odom, &log.estimate);
   result.odom.push_back({log.stamp_s, decided_odom});
   result.total_ms += log.estimate.preprocess_ms + log.estimate.register_ms + log.estimate.map_ms;
-  result.trajectory.push_back({log.stamp_s, T_map_odom * decided_odom});
+  result.trajectory.push_back({log.stamp_s, T_map_odom_reported * decided_odom});
   result.frames.push_back(std::move(log));
 }
 
@@ -161,7 +162,7 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
     if (const auto refit = gnssSlamSweep(odometry, reanchoring, fix_gate, result.gnss, result.extrinsics, config, cloud, stamp_s,
                                          previous, T_map_odom, log, decided))
       T_map_odom = *refit;
-    finishSweep(odometry, log, decided, T_map_odom, result);
+    finishSweep(odometry, log, decided, reanchoring.refined(T_map_odom).value_or(T_map_odom), result);
     previous = decided;
     if (progress) progress(i + 1 - first, end - first);
   }

@@ -54,6 +54,11 @@ std::optional<Eigen::Isometry3d> GnssReanchoring::withoutFix(const Eigen::Isomet
   return fit(T_map_odom);
 }
 
+std::optional<Eigen::Isometry3d> GnssReanchoring::refined(const Eigen::Isometry3d& T_map_odom) const {
+  if (!settling_ || track_length_m_ < settings_.refine_from_m) return std::nullopt;
+  return fit(T_map_odom);
+}
+
 Eigen::Isometry3d GnssReanchoring::fit(const Eigen::Isometry3d& T_map_odom) const {
   // 2D rotation and translation of the odom track onto the FIX track (least squares, centred).
   Eigen::Vector2d cm = Eigen::Vector2d::Zero(), co = Eigen::Vector2d::Zero();

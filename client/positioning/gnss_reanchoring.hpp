@@ -10,6 +10,10 @@
 //  3. then a 2D fit of the odom track onto the FIX track gives x, y and yaw, and seeding resumes, pulling only
 //     against the odometry's small errors as before the gap. A FIX run that ends while settling is fitted
 //     with what it has when it spans at least min_baseline_m.
+// While settling, refined() gives the fit of the track so far once it spans refine_from_m: the pose to report
+// (the start's heading is a course from a 2 m baseline, a degree or more off; a crabbing boat's by degrees).
+// It does not seed: rotating the seeds while the track grows bends the odom track towards each intermediate
+// fit, and the settled fit then confirms its own early error (measured: 0.13 -> 0.32 deg on a start).
 #include <Eigen/Geometry>
 #include <optional>
 #include <vector>
@@ -24,6 +28,7 @@ struct ReanchorSettings {
   /// 8 m 0.05-0.06 deg, and the map's median distance to the true surfaces 4.6 cm against 2.6 cm).
   double settle_baseline_m = 8.0;
   double max_settle_s = 6.0;         ///< or this long: the scan matching alone may slip in a monotonous stretch [s]
+  double refine_from_m = 2.0;        ///< FIX track from which refined() reports a fit while settling [m]
 };
 
 enum class FixUse { kSeed, kReanchor, kSettle };
@@ -48,6 +53,9 @@ class GnssReanchoring {
   /// kSettle: collects the pair; returns the fitted T_map_odom (x, y, yaw) once the track has settled.
   std::optional<Eigen::Isometry3d> settle(double stamp_s, const Eigen::Vector3d& p_map_lidar,
                                           const Eigen::Vector3d& p_odom_lidar, const Eigen::Isometry3d& T_map_odom);
+  /// While settling: T_map_odom from the track so far, once it spans refine_from_m (for the reported pose,
+  /// not for seeding); nullopt otherwise.
+  std::optional<Eigen::Isometry3d> refined(const Eigen::Isometry3d& T_map_odom) const;
   /// kSeed: the sweep was seeded; it was decided at `p_odom_lidar`.
   void seeded(double stamp_s, const Eigen::Vector3d& p_odom_lidar) {
     last_fix_s_ = stamp_s;

@@ -113,6 +113,34 @@ TEST(positioning_reanchoring, TheStartSettlesAndTheFitGivesItsHeading) {
   EXPECT_EQ(r.use(3.5), FixUse::kSeed);
 }
 
+// A start whose baseline heading is 3 deg off (a short baseline, or a boat crabbing in a current): from 2 m of
+// track on, refined() reports the boat's frame better than the start's, long before the track settles; it
+// changes nothing the odometry is seeded with.
+TEST(positioning_reanchoring, WhileSettlingTheTrackSoFarPlacesTheBoat) {
+  Exit start;
+  start.T_map_odom_true = rigid(0.0, 0.0, 0.052);
+  GnssReanchoring r;
+  r.start(0.0, start.odomAt(0.0));
+  const Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  double first_refined_s = -1.0, worst_refined_m = 0.0, worst_unrefined_m = 0.0;
+  for (double t = 0.1; t < 10.0 && r.use(t) == FixUse::kSettle; t += 0.1) {
+    const auto settled = r.settle(t, start.fixAt(t), start.odomAt(t), T);
+    if (settled) break;
+    const auto refined = r.refined(T);
+    if (!refined) {
+      EXPECT_LT(t, 1.0);
+      continue;
+    }
+    if (first_refined_s < 0.0) first_refined_s = t;
+    worst_refined_m = std::max(worst_refined_m, ((*refined * start.odomAt(t)) - start.mapAt(t)).head<2>().norm());
+    worst_unrefined_m = std::max(worst_unrefined_m, ((T * start.odomAt(t)) - start.mapAt(t)).head<2>().norm());
+  }
+  EXPECT_NEAR(first_refined_s, 0.8, 0.25);     // 2 m at 2.5 m/s
+  EXPECT_GT(worst_unrefined_m, 0.35);          // 3 deg over 8 m
+  EXPECT_LT(worst_refined_m, 0.05);
+  EXPECT_FALSE(r.refined(T).has_value());      // settled: the fit is T_map_odom itself now
+}
+
 TEST(positioning_reanchoring, ShortGapsKeepSeeding) {
   GnssReanchoring r;
   r.start(0.0, Eigen::Vector3d::Zero());

@@ -38,6 +38,11 @@ GnssObservation observe(const nmea::GnssFix& fix, const DefaultSigma& sigma, con
   o.p_map_antenna = projection.toMap(g);
   o.kind = fix.kind;
   o.speed_mps = fix.speed_mps;
+  // True azimuth (clockwise from north) -> grid azimuth -> map yaw (counter-clockwise from east).
+  const double convergence_rad = projection.gridConvergence_rad(o.p_map_antenna);
+  const auto mapYaw = [&](double true_deg) { return M_PI / 2.0 - (true_deg * M_PI / 180.0 - convergence_rad); };
+  if (std::isfinite(fix.course_deg)) o.course_rad = std::remainder(mapYaw(fix.course_deg), 2.0 * M_PI);
+  if (std::isfinite(fix.heading_deg)) o.heading_rad = std::remainder(mapYaw(fix.heading_deg), 2.0 * M_PI);
   const bool gst_h = std::isfinite(fix.sigma_latitude_m) && std::isfinite(fix.sigma_longitude_m);
   o.sigma_horizontal_m =
       gst_h ? std::sqrt(0.5 * (fix.sigma_latitude_m * fix.sigma_latitude_m + fix.sigma_longitude_m * fix.sigma_longitude_m))

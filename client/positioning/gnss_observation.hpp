@@ -2,6 +2,7 @@
 // GNSS fixes as map-frame antenna observations with 1-sigma accuracies, and the mode they put the boat in
 // (paper step 1: RTK FIX = outdoor, FLOAT or worse = indoor).
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "shared/geo/map_projection.hpp"
@@ -23,6 +24,9 @@ struct GnssObservation {
   double sigma_vertical_m = 0.0;    ///< 1-sigma of z [m]; 1e3 when the fix carries no altitude
   nmea::SolutionKind kind = nmea::SolutionKind::kNone;
   double speed_mps = 0.0;  ///< RMC speed over ground [m/s]; NaN when the log has none
+  /// RMC course over ground and HDT heading in the map frame, counter-clockwise from +x [rad]; NaN unknown.
+  double course_rad = std::numeric_limits<double>::quiet_NaN();
+  double heading_rad = std::numeric_limits<double>::quiet_NaN();
   bool isFix() const { return kind == nmea::SolutionKind::kRtkFixed; }
 };
 
@@ -53,7 +57,8 @@ struct KindSelection {
 /// One observation per fix that has a position and a stamp and is a satellite solution (single, DGPS, PPS,
 /// FIX, FLOAT); dead reckoning, manual and simulated fixes are left out. z is the ellipsoidal height
 /// (GGA altitude + geoid separation, or + the projection's N when the fix lacks it) minus the origin's,
-/// through `projection`. GST sigmas (latitude, longitude, altitude) replace the defaults when present.
+/// through `projection`. GST sigmas (latitude, longitude, altitude) replace the defaults when present. RMC
+/// course and HDT heading (true, clockwise from north) become map-frame angles through the grid convergence.
 std::vector<GnssObservation> toObservations(const std::vector<nmea::GnssFix>& fixes,
                                             const geo::MapProjection& projection,
                                             const ObservationSettings& settings = {});

@@ -1,5 +1,6 @@
 #include "client/pipeline/online_localizer.hpp"
 
+#include "client/pipeline/odometry_start.hpp"
 #include "client/positioning/gnss_seed.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/nmea/nmea_log.hpp"
@@ -29,25 +30,17 @@ OnlineLocalizer::OnlineLocalizer(const dataset::PassDataset& pass, const OnlineL
   gnss_ = positioning::toObservations(nmea::readNmeaLog(pass.resolve(manifest.gnss.log)),
                                       geo::MapProjection(manifest.projection));
   // A boat starting mid-pass (the fleet splits passes) starts at the first FIX baseline from its first sweep.
-  first_frame_ = std::min(config.pass.first_frame, frames.size());
-  const double not_before_s = first_frame_ == 0 ? -1e300 : first_frame_ < frames.size() ? frames[first_frame_].stamp_s : 1e300;
-  double start_stamp = 0.0;
-  const auto start = positioning::startPoseFromFix(gnss_, extrinsics_, &start_stamp, not_before_s);
+  std::vector<double> stamps;
+  stamps.reserve(frames.size());
+  for (const auto& f : frames) stamps.push_back(f.stamp_s);
+  const auto start = findOdometryStart(stamps, config.pass.first_frame, gnss_, extrinsics_, false);
   if (!start)
     throw InputError(pass.folder().string() + ": no RTK FIX baseline to start from in the GNSS log after sweep " +
-                     std::to_string(first_frame_) + " (the boat needs one to place itself in the map)");
-  while (first_frame_ < frames.size() && frames[first_frame_].stamp_s < start_stamp) ++first_frame_;
-  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d start_pose = *start;
-  if (first_frame_ + 1 < frames.size()) {
-    const auto here = positioning::lidarPositionFromFix(gnss_, frames[first_frame_].stamp_s, start->linear(), extrinsics_);
-    const auto next = positioning::lidarPositionFromFix(gnss_, frames[first_frame_ + 1].stamp_s, start->linear(), extrinsics_);
-    if (here && next) motion.translation() = start->linear().transpose() * (*next - *here);
-    if (here) start_pose.translation() = *here;
-  }
+                     std::to_string(config.pass.first_frame) + " (the boat needs one to place itself in the map)");
+  first_frame_ = start->first_frame;
   // The odom frame starts as the map frame; corrections and GNSS after a gap move it.
-  odometry_.reset(start_pose, motion);
-  if (first_frame_ < frames.size()) reanchoring_.start(frames[first_frame_].stamp_s, start_pose.translation());
+  odometry_.reset(start->T_map_lidar, start->motion_per_sweep, start->motion_sigma);
+  if (first_frame_ < frames.size()) reanchoring_.start(frames[first_frame_].stamp_s, start->T_map_lidar.translation());
 }
 
 OnlineStep OnlineLocalizer::step(const io::LidarCloud& cloud, double stamp_s) {

@@ -2,12 +2,17 @@
 
 #include <algorithm>
 
+#include "client/pipeline/odometry_start.hpp"
 #include "client/positioning/gnss_reanchoring.hpp"
 #include "client/positioning/gnss_seed.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/nmea/nmea_log.hpp"
 
 namespace rivermap::pipeline {
+
+namespace {
+constexpr double kMinMountingHeight_m = 0.3;  ///< a LiDAR this far above the water line sees the water below it
+}  // namespace
 
 positioning::OdometryTrajectory asOdometry(const Trajectory& trajectory) {
   positioning::OdometryTrajectory out;
@@ -107,43 +112,33 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
   const auto& frames = pass.frames(config.lidar);
   PassOdometryResult result;
   loadPassGnss(pass, config.lidar, result);
+  if (config.ignore_gnss) {
+    if (config.mode == Mode::kGnssSlam) throw InputError(pass.folder().string() + ": GNSS/SLAM cannot run without GNSS");
+    result.gnss.clear();
+  }
 
-  // Start: the first FIX baseline (both modes: conventional SLAM needs a start pose in the map too).
-  // From the first sweep asked for: a run over part of a pass starts where that part starts.
-  double start_stamp = 0.0;
-  const double not_before_s = config.first_frame == 0            ? -1e300
-                              : config.first_frame < frames.size() ? frames[config.first_frame].stamp_s
-                                                                   : 1e300;
-  std::optional<Eigen::Isometry3d> start =
-      positioning::startPoseFromFix(result.gnss, result.extrinsics, &start_stamp, not_before_s);
-  if (!start && config.mode == Mode::kGnssSlam)
+  // Start: the first FIX baseline (both modes: conventional SLAM needs a start pose in the map too), with the
+  // motion from GNSS where it has any.
+  std::vector<double> stamps;
+  stamps.reserve(frames.size());
+  for (const auto& f : frames) stamps.push_back(f.stamp_s);
+  const auto start = findOdometryStart(stamps, config.first_frame, result.gnss, result.extrinsics, config.mode != Mode::kGnssSlam);
+  if (!start)
     throw InputError(pass.folder().string() + ": no RTK FIX baseline to start from in the GNSS log (GNSS/SLAM needs one; "
                      "--mode conventional runs without GNSS in a local frame)");
-  if (!start) {  // conventional SLAM without GNSS: the first sweep defines the (local) map frame
-    start = Eigen::Isometry3d::Identity();
-    start_stamp = frames.empty() ? 0.0 : frames.front().stamp_s;
-    result.local_frame = true;
-  }
+  result.local_frame = start->local_frame;
   odometry::OdometryConfig odometry_config = config.odometry;
   odometry_config.sweep_duration_s = 1.0 / lidar.rate_hz;
-  // The level prior needs the map's water height; a local frame from the first sweep has none.
-  odometry_config.icp.level_prior = config.level_prior && !result.local_frame;
-  odometry::levelOnWater(odometry_config, manifest.water_level_m, lidar.T_body_sensor.translation().z());
+  // The level prior needs the water's height. A local frame starts at the first sweep's sensor, so the water
+  // lies the mounting height below it, when the LiDAR is mounted above the water line (the body origin); an
+  // import without mountings (height 0) gets no level prior there.
+  const double sensor_height_m = lidar.T_body_sensor.translation().z();
+  odometry_config.icp.level_prior = config.level_prior && (!result.local_frame || sensor_height_m >= kMinMountingHeight_m);
+  odometry::levelOnWater(odometry_config, result.local_frame ? -sensor_height_m : manifest.water_level_m, sensor_height_m);
   odometry::LidarOdometry odometry(odometry_config);
-
-  std::size_t first = config.first_frame;
-  while (first < frames.size() && frames[first].stamp_s < start_stamp) ++first;
-  // The motion over one sweep from the GNSS speed, so the motion model starts moving.
-  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-  if (first + 1 < frames.size()) {
-    const auto next = positioning::lidarPositionFromFix(result.gnss, frames[first + 1].stamp_s, start->linear(), result.extrinsics);
-    const auto here = positioning::lidarPositionFromFix(result.gnss, frames[first].stamp_s, start->linear(), result.extrinsics);
-    if (next && here) motion.translation() = start->linear().transpose() * (*next - *here);
-  }
-  Eigen::Isometry3d start_pose = *start;
-  if (const auto p = positioning::lidarPositionFromFix(result.gnss, frames[first].stamp_s, start->linear(), result.extrinsics))
-    start_pose.translation() = *p;
-  odometry.reset(start_pose, motion);
+  const std::size_t first = start->first_frame;
+  const Eigen::Isometry3d start_pose = start->T_map_lidar;
+  odometry.reset(start_pose, start->motion_per_sweep, start->motion_sigma);
 
   const std::size_t end = config.max_frames ? std::min(frames.size(), first + config.max_frames) : frames.size();
   io::LidarCloud cloud;  // reused: no per-sweep allocation once grown

@@ -40,6 +40,9 @@ struct PassOdometryConfig {
   /// GNSS/SLAM: a FIX that jumps against the motion model is refused until it is back (a wrong fix).
   positioning::FixGateSettings fix_gate;
   std::size_t first_frame = 0, max_frames = 0;  ///< 0: to the end
+  /// Conventional mode only: leave the GNSS log out altogether (a local frame at the first sweep, the motion
+  /// found by the scans), as for a capture without a receiver.
+  bool ignore_gnss = false;
 };
 
 struct FrameLog {

@@ -78,7 +78,8 @@ struct RunResult {
 RunResult runOurs(const std::vector<rivermap::io::LidarCloud>& clouds, const Trajectory& truth,
                   const rivermap::odometry::OdometryConfig& config, bool prior_from_truth) {
   rivermap::odometry::LidarOdometry odometry(config);
-  odometry.reset(truth[0].T_map_frame, truth[0].T_map_frame.inverse() * truth[1].T_map_frame);
+  // The true motion, known as well as a running odometry knows its own.
+  odometry.reset(truth[0].T_map_frame, truth[0].T_map_frame.inverse() * truth[1].T_map_frame, config.motion.nominal);
   RunResult run;
   run.trajectory.reserve(clouds.size());
   std::size_t matched = 0;

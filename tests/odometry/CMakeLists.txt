@@ -2,7 +2,7 @@
 # construction), and the pipeline on a 15 s tiny survey generated once per run. Suites are named odometry_*
 # for ctest -R odometry; no test measures time.
 rivermap_gtest(test_odometry
-  SOURCES preprocess_test.cpp pipeline_test.cpp
+  SOURCES preprocess_test.cpp pipeline_test.cpp start_test.cpp
   DEPS rivermap::odometry rivermap::sim rivermap::dataset)
 
 # The odometry CLI end to end on a real capture imported by rivermap-import (no GNSS in it: conventional

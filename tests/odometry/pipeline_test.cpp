@@ -73,7 +73,8 @@ OdometryRun runOdometry(const CloudEdit& edit = {}, const OdometryConfig& config
   EXPECT_EQ(frames.size(), truth.size());
   EXPECT_GE(frames.size(), 140u);
   LidarOdometry odometry(config);
-  odometry.reset(truth[0].T_map_frame, truth[0].T_map_frame.inverse() * truth[1].T_map_frame);
+  // The true motion, known as well as a running odometry knows its own.
+  odometry.reset(truth[0].T_map_frame, truth[0].T_map_frame.inverse() * truth[1].T_map_frame, config.motion.nominal);
   OdometryRun run;
   io::LidarCloud cloud;
   for (std::size_t i = 0; i < frames.size(); ++i) {

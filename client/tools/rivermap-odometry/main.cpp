@@ -118,6 +118,9 @@ int main(int argc, char** argv) {
   app.add_flag("--point-pairs", point_pairs,
                "point-to-plane: also match map points without a plane point-to-point (off by default: against a local map "
                "they pull towards zero motion along walls)");
+  app.add_flag("--no-gnss", config.ignore_gnss,
+               "--mode conventional: leave the pass's GNSS out (a local frame at the first sweep; the sensor's motion\n"
+               "found by the scans), as for a capture without a receiver");
   app.add_flag("!--no-level", level, "no water-level prior and no water plane (height and tilt of a floating boat; docs/odometry.md)");
   CLI11_PARSE(app, argc, argv);
   try {

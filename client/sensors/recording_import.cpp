@@ -18,6 +18,11 @@
 #include "shared/io/lidar_pcd.hpp"
 
 namespace rivermap::sensors {
+
+using velodyne::CaptureOptions;
+using velodyne::Sweep;
+using velodyne::TimeSpan;
+using velodyne::VelodyneCalibration;
 namespace {
 
 namespace fs = std::filesystem;

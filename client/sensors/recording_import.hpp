@@ -12,11 +12,18 @@
 #include <string>
 #include <vector>
 
-#include "client/sensors/velodyne_capture.hpp"
+#include "shared/velodyne/velodyne_capture.hpp"
 #include "shared/geo/map_projection.hpp"
 #include "shared/nmea/nmea_log.hpp"
 
 namespace rivermap::sensors {
+
+using velodyne::CaptureResult;
+using velodyne::CaptureSurvey;
+using velodyne::DecoderSettings;
+using velodyne::LidarClock;
+using velodyne::VelodyneModel;
+using velodyne::VelodynePorts;
 
 struct LidarRecording {
   std::string name;  ///< folder name under lidar/: letters, digits, '_' and '-'

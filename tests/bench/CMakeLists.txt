@@ -5,9 +5,9 @@ rivermap_program(bench_sim SOURCES bench_sim.cpp DEPS rivermap::sim CLI11::CLI11
 add_test(NAME bench_sim_smoke COMMAND bench_sim --scenario tiny --frames 2 --baseline-rays 2000)
 
 # Velodyne decoding: rivermap (in memory, from pcap) against the VLP-16 packet rate and PCL's VLPGrabber.
-rivermap_program(bench_velodyne SOURCES bench_velodyne.cpp DEPS rivermap::sensors rivermap::pcl PkgConfig::PCAP CLI11::CLI11)
+rivermap_program(bench_velodyne SOURCES bench_velodyne.cpp DEPS rivermap::velodyne rivermap::pcl PkgConfig::PCAP CLI11::CLI11)
 target_compile_definitions(bench_velodyne PRIVATE RIVERMAP_REAL_DATA_DIR="${RIVERMAP_REAL_DATA_DIR}")
-add_test(NAME sensors_bench_velodyne_smoke COMMAND bench_velodyne --packets 2000 --runs 1)
+add_test(NAME velodyne_bench_smoke COMMAND bench_velodyne --packets 2000 --runs 1)
 
 # Odometry: rivermap's LidarOdometry against PCL's IterativeClosestPoint on the same preloaded sweeps, e.g.
 #   build/bin/bench_odometry --pass out/demo/survey --frames 600 --metric point-to-plane   (the product's metric)

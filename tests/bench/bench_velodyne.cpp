@@ -20,11 +20,11 @@
 #include <thread>
 #include <vector>
 
-#include "client/sensors/velodyne_capture.hpp"
+#include "shared/velodyne/velodyne_capture.hpp"
 
 namespace {
 
-using namespace rivermap::sensors;
+using namespace rivermap::velodyne;
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 

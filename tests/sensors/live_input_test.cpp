@@ -13,13 +13,14 @@
 #include <vector>
 
 #include "client/sensors/nmea_device.hpp"
-#include "client/sensors/velodyne_decoder.hpp"
-#include "client/sensors/velodyne_source.hpp"
+#include "shared/velodyne/velodyne_decoder.hpp"
+#include "client/sensors/velodyne_udp_source.hpp"
 #include "shared/nmea/nmea_sentence.hpp"
-#include "tests/sensors/sensors_test_support.hpp"
+#include "tests/support/velodyne_packets.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace rivermap::sensors {
+using namespace velodyne;  // packets, decoder, captures
 namespace {
 
 void sendTo(std::uint16_t port, const fake::Bytes& payload) {

@@ -11,10 +11,11 @@
 #include "shared/dataset/pass_dataset.hpp"
 #include "shared/io/atomic_file.hpp"
 #include "shared/nmea/nmea_sentence.hpp"
-#include "tests/sensors/sensors_test_support.hpp"
+#include "tests/support/velodyne_packets.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace rivermap::sensors {
+using namespace velodyne;  // packets, decoder, captures
 namespace {
 
 namespace fs = std::filesystem;

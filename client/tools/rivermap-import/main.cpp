@@ -17,6 +17,7 @@ namespace {
 
 using namespace rivermap;
 using namespace rivermap::sensors;
+using namespace rivermap::velodyne;
 
 constexpr const char* kDescription = R"(rivermap-import: a real recording -> a rivermap pass folder.
 

@@ -18,10 +18,10 @@
 #include <thread>
 #include <vector>
 
-#include "client/sensors/velodyne_calibration.hpp"
-#include "client/sensors/velodyne_capture.hpp"
+#include "shared/velodyne/velodyne_calibration.hpp"
+#include "shared/velodyne/velodyne_capture.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 namespace {
 
 const std::string kVelodyneDir = std::string(RIVERMAP_REAL_DATA_DIR) + "/velodyne/";
@@ -98,7 +98,7 @@ struct Case {
   double max_azimuth_deg;  ///< the bound on the azimuth difference alone
 };
 
-class sensors_VelodynePcl : public ::testing::TestWithParam<Case> {};
+class velodyne_VelodynePcl : public ::testing::TestWithParam<Case> {};
 
 // Same sweeps, same point count per sweep, same order, same intensities; every point at the same range and
 // height within 1 mm (they depend on the distance, the calibration and the geometry, not on the azimuth model).
@@ -107,7 +107,7 @@ class sensors_VelodynePcl : public ::testing::TestWithParam<Case> {};
 // jitters by a few 0.01 deg) where we use the packet's mean step: bound 0.011 deg (measured: 0.0100). With per-laser timing, the
 // last laser of a sequence fires 34.56 us after the first, 0.125 deg later at 10 Hz: bound 0.16 deg. With
 // kPclCompatible (its first block step, cut to whole 0.01 deg, as VLPGrabber) every point within 1 mm in xyz.
-TEST_P(sensors_VelodynePcl, SameSweepsAndPointsAsVlpGrabber) {
+TEST_P(velodyne_VelodynePcl, SameSweepsAndPointsAsVlpGrabber) {
   const Case c = GetParam();
   const std::string capture = kVelodyneDir + c.capture;
   const auto calibration = readVelodyneCalibration(kVelodyneDir + "params/VLP16db.yaml", VelodyneModel::kVlp16);
@@ -136,7 +136,7 @@ TEST_P(sensors_VelodynePcl, SameSweepsAndPointsAsVlpGrabber) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(RealCaptures, sensors_VelodynePcl,
+INSTANTIATE_TEST_SUITE_P(RealCaptures, velodyne_VelodynePcl,
                          ::testing::Values(Case{"vlp16_example.pcap", AzimuthModel::kPerFiringSequence, 0.011},
                                            Case{"vlp16_b.pcap", AzimuthModel::kPerFiringSequence, 0.011},
                                            Case{"vlp16_example.pcap", AzimuthModel::kPerLaserTiming, 0.16},
@@ -145,4 +145,4 @@ INSTANTIATE_TEST_SUITE_P(RealCaptures, sensors_VelodynePcl,
                                            Case{"vlp16_b.pcap", AzimuthModel::kPclCompatible, 0.001}));
 
 }  // namespace
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

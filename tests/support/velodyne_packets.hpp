@@ -1,5 +1,5 @@
 #pragma once
-// Hand-built Velodyne packets and captures for the sensors tests: data and position packets byte by byte as
+// Hand-built Velodyne packets and captures for the tests: data and position packets byte by byte as
 // the manuals lay them out, and pcap files written through libpcap's own dump API.
 #include <pcap/pcap.h>
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace rivermap::sensors::fake {
+namespace rivermap::velodyne::fake {
 
 using Bytes = std::vector<std::uint8_t>;
 
@@ -114,4 +114,4 @@ class PcapWriter {
   pcap_dumper_t* dumper_ = nullptr;
 };
 
-}  // namespace rivermap::sensors::fake
+}  // namespace rivermap::velodyne::fake

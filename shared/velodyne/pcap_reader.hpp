@@ -10,7 +10,7 @@
 
 struct pcap;
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 
 struct UdpDatagram {
   double capture_stamp_s = 0.0;  ///< record time: the capturing host's clock, UTC seconds since the epoch
@@ -40,6 +40,10 @@ class PcapReader {
 
   /// The next IPv4/UDP datagram; false at the end of the file or where a damaged file stops (see stats()).
   bool next(UdpDatagram& out);
+  /// Byte offset of the next record, and a jump to one (classic pcap files only, e.g. an index of a capture
+  /// written by PcapWriter); seek() throws InputError naming the file when the offset is past its end.
+  std::uint64_t tell() const;
+  void seek(std::uint64_t offset);
   const PcapStats& stats() const { return stats_; }
   const std::filesystem::path& path() const { return path_; }
 
@@ -53,4 +57,4 @@ class PcapReader {
   PcapStats stats_;
 };
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -1,4 +1,4 @@
-#include "client/sensors/velodyne_decoder.hpp"
+#include "shared/velodyne/velodyne_decoder.hpp"
 
 #include <cmath>
 #include <string>
@@ -6,7 +6,7 @@
 
 #include "shared/core/input_error.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 namespace {
 
 constexpr double kUnitsToRad = M_PI / 18000.0;  // azimuth counts of 0.01 deg
@@ -236,4 +236,4 @@ void VelodyneDecoder::completeSweep(bool at_cut, std::vector<Sweep>& completed) 
 
 void VelodyneDecoder::finish(std::vector<Sweep>& completed) { completeSweep(false, completed); }
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

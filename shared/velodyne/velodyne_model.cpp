@@ -1,10 +1,10 @@
-#include "client/sensors/velodyne_model.hpp"
+#include "shared/velodyne/velodyne_model.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <string>
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 namespace {
 
 constexpr double kVlpSequence_s = 55.296e-6;
@@ -99,4 +99,4 @@ double packetRate_hz(VelodyneModel model, bool dual) {
   return 1.0 / (firings_per_packet * blockDuration_s(model));
 }
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <vector>
 
-#include "client/sensors/velodyne_decoder.hpp"
-#include "tests/sensors/sensors_test_support.hpp"
+#include "shared/velodyne/velodyne_decoder.hpp"
+#include "tests/support/velodyne_packets.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 namespace {
 
 using fake::DataPacketSpec;
@@ -32,7 +32,7 @@ std::vector<Sweep> decode(VelodyneModel model, const VelodyneCalibration& calibr
 // Clockwise azimuth of a point in the ROS frame (x forward, y left) [deg].
 double azimuthOf(const io::LidarPoint& p) { return std::atan2(-p.y, p.x) / kDeg; }
 
-TEST(sensors_VelodyneDecoder, ReturnLandsAtItsAzimuthElevationAndRange) {
+TEST(velodyne_VelodyneDecoder, ReturnLandsAtItsAzimuthElevationAndRange) {
   DataPacketSpec spec;
   spec.azimuth0 = 9000;  // 90 deg clockwise: the sensor's right, -y
   DecoderSettings settings;
@@ -48,7 +48,7 @@ TEST(sensors_VelodyneDecoder, ReturnLandsAtItsAzimuthElevationAndRange) {
   EXPECT_EQ(p.intensity, 100.f);
 }
 
-TEST(sensors_VelodyneDecoder, EachLaserAtTheAzimuthOfItsFiringTime) {
+TEST(velodyne_VelodyneDecoder, EachLaserAtTheAzimuthOfItsFiringTime) {
   DataPacketSpec spec;
   spec.azimuth0 = 9000;
   spec.step = 40;  // 0.4 deg per 110.592 us block
@@ -60,7 +60,7 @@ TEST(sensors_VelodyneDecoder, EachLaserAtTheAzimuthOfItsFiringTime) {
   EXPECT_NEAR(azimuthOf(cloud[32]), 90.4, 1e-4);  // block 1
 }
 
-TEST(sensors_VelodyneDecoder, CalibrationOffsetsAsTheRosModel) {
+TEST(velodyne_VelodyneDecoder, CalibrationOffsetsAsTheRosModel) {
   VelodyneCalibration calibration = nominalCalibration(VelodyneModel::kVlp16);
   auto& laser = calibration.lasers[0];
   laser.vert_correction_rad = 10 * kDeg;
@@ -89,9 +89,9 @@ struct TimingCase {
   double offset_us;  ///< from the manuals' timing tables
 };
 
-class sensors_VelodyneTiming : public ::testing::TestWithParam<TimingCase> {};
+class velodyne_VelodyneTiming : public ::testing::TestWithParam<TimingCase> {};
 
-TEST_P(sensors_VelodyneTiming, PointTimeIsTheManualsFiringOffset) {
+TEST_P(velodyne_VelodyneTiming, PointTimeIsTheManualsFiringOffset) {
   const auto c = GetParam();
   DataPacketSpec spec;
   spec.step = 20;
@@ -101,7 +101,7 @@ TEST_P(sensors_VelodyneTiming, PointTimeIsTheManualsFiringOffset) {
   EXPECT_NEAR(cloud[static_cast<size_t>(c.block * 32 + c.channel)].t * 1e6, c.offset_us, 1e-3);
 }
 
-INSTANTIATE_TEST_SUITE_P(Manuals, sensors_VelodyneTiming,
+INSTANTIATE_TEST_SUITE_P(Manuals, velodyne_VelodyneTiming,
                          ::testing::Values(TimingCase{VelodyneModel::kVlp16, 1, 17, 55.296 * 3 + 2.304},
                                            TimingCase{VelodyneModel::kVlp16, 11, 31, 55.296 * 23 + 2.304 * 15},
                                            TimingCase{VelodyneModel::kVlp32c, 1, 5, 55.296 + 2.304 * 2},
@@ -123,7 +123,7 @@ DataPacketSpec dualSpec() {
 
 double range(const io::LidarPoint& p) { return std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z); }
 
-TEST(sensors_VelodyneDecoder, DualReturns) {
+TEST(velodyne_VelodyneDecoder, DualReturns) {
   const auto calibration = nominalCalibration(VelodyneModel::kVlp16);
   DecoderStats stats;
   DecoderSettings both;
@@ -152,7 +152,7 @@ TEST(sensors_VelodyneDecoder, DualReturns) {
   EXPECT_NEAR(range(sweeps[0].cloud[0]), 10.0, 1e-5);
 }
 
-TEST(sensors_VelodyneDecoder, SweepsSplitAtTheAzimuthWrap) {
+TEST(velodyne_VelodyneDecoder, SweepsSplitAtTheAzimuthWrap) {
   std::vector<fake::Bytes> packets;
   for (int k = 0; k < 5; ++k) {
     DataPacketSpec spec;
@@ -185,7 +185,7 @@ TEST(sensors_VelodyneDecoder, SweepsSplitAtTheAzimuthWrap) {
   EXPECT_FLOAT_EQ(sweeps[1].cloud.front().t, 0.f);
 }
 
-TEST(sensors_VelodyneDecoder, MalformedPacketsAreRefusedAndCounted) {
+TEST(velodyne_VelodyneDecoder, MalformedPacketsAreRefusedAndCounted) {
   VelodyneDecoder decoder(VelodyneModel::kVlp16, nominalCalibration(VelodyneModel::kVlp16));
   std::vector<Sweep> sweeps;
   fake::Bytes good = dataPacket({});
@@ -211,7 +211,7 @@ TEST(sensors_VelodyneDecoder, MalformedPacketsAreRefusedAndCounted) {
   EXPECT_EQ(sweeps[0].cloud.size(), 384u);
 }
 
-TEST(sensors_VelodyneDecoder, NoReturnAndRangeLimitsDropPoints) {
+TEST(velodyne_VelodyneDecoder, NoReturnAndRangeLimitsDropPoints) {
   DataPacketSpec spec;
   spec.distance = [](int, int channel) { return std::uint16_t(channel == 3 ? 0 : channel == 4 ? 100 : 5000); };
   DecoderSettings settings;
@@ -224,7 +224,7 @@ TEST(sensors_VelodyneDecoder, NoReturnAndRangeLimitsDropPoints) {
   EXPECT_EQ(stats.out_of_range, 12u);
 }
 
-TEST(sensors_VelodyneModel, PacketRatesAsTheManuals) {
+TEST(velodyne_VelodyneModel, PacketRatesAsTheManuals) {
   EXPECT_NEAR(packetRate_hz(VelodyneModel::kVlp16, false), 754, 1);   // VLP-16 manual: ~754 packets/s
   EXPECT_NEAR(packetRate_hz(VelodyneModel::kVlp16, true), 1508, 1);
   EXPECT_NEAR(packetRate_hz(VelodyneModel::kVlp32c, false), 1507, 1);
@@ -235,4 +235,4 @@ TEST(sensors_VelodyneModel, PacketRatesAsTheManuals) {
 }
 
 }  // namespace
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

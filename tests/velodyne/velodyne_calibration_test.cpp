@@ -5,16 +5,16 @@
 #include <cmath>
 #include <string>
 
-#include "client/sensors/velodyne_calibration.hpp"
+#include "shared/velodyne/velodyne_calibration.hpp"
 #include "tests/support/test_support.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 namespace {
 
 const std::string kParams = std::string(RIVERMAP_REAL_DATA_DIR) + "/velodyne/params/";
 constexpr double kDeg = M_PI / 180.0;
 
-TEST(sensors_VelodyneCalibration, RealVlp16File) {
+TEST(velodyne_VelodyneCalibration, RealVlp16File) {
   const auto calibration = readVelodyneCalibration(kParams + "VLP16db.yaml", VelodyneModel::kVlp16);
   ASSERT_EQ(calibration.lasers.size(), 16u);
   EXPECT_DOUBLE_EQ(calibration.distance_resolution_m, 0.002);
@@ -27,7 +27,7 @@ TEST(sensors_VelodyneCalibration, RealVlp16File) {
 }
 
 // The manuals' tables in nominalCalibration() against the files VeloView and ROS ship.
-TEST(sensors_VelodyneCalibration, NominalTablesMatchTheShippedFiles) {
+TEST(velodyne_VelodyneCalibration, NominalTablesMatchTheShippedFiles) {
   const struct {
     const char* file;
     VelodyneModel model;
@@ -59,9 +59,9 @@ std::string lasers(int count, int skip = -1, int repeat = -1) {
   return text;
 }
 
-class sensors_VelodyneCalibrationErrors : public test::TempDirTest {};
+class velodyne_VelodyneCalibrationErrors : public test::TempDirTest {};
 
-TEST_F(sensors_VelodyneCalibrationErrors, BrokenFilesNameTheFileAndTheLaser) {
+TEST_F(velodyne_VelodyneCalibrationErrors, BrokenFilesNameTheFileAndTheLaser) {
   const auto read = [&](const std::string& name, const std::string& text) {
     const auto file = writeText(name, text);
     return test::errorOf([&] { readVelodyneCalibration(file, VelodyneModel::kVlp16); });
@@ -81,7 +81,7 @@ TEST_F(sensors_VelodyneCalibrationErrors, BrokenFilesNameTheFileAndTheLaser) {
                   "/nonexistent/calib.yaml: cannot open");
 }
 
-TEST_F(sensors_VelodyneCalibrationErrors, OptionalFieldsDefault) {
+TEST_F(velodyne_VelodyneCalibrationErrors, OptionalFieldsDefault) {
   const auto file = writeText("plain.yaml", lasers(16) + "distance_resolution: 0.004\n");
   const auto calibration = readVelodyneCalibration(file, VelodyneModel::kVlp16);
   EXPECT_DOUBLE_EQ(calibration.distance_resolution_m, 0.004);
@@ -90,4 +90,4 @@ TEST_F(sensors_VelodyneCalibrationErrors, OptionalFieldsDefault) {
 }
 
 }  // namespace
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "client/sensors/pcap_reader.hpp"
-#include "client/sensors/velodyne_clock.hpp"
-#include "client/sensors/velodyne_decoder.hpp"
-#include "client/sensors/velodyne_source.hpp"
+#include "shared/velodyne/pcap_reader.hpp"
+#include "shared/velodyne/velodyne_clock.hpp"
+#include "shared/velodyne/velodyne_decoder.hpp"
+#include "shared/velodyne/velodyne_pcap_source.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 
 struct CaptureSurvey {
   std::size_t data_packets = 0, position_packets = 0;
@@ -71,4 +71,4 @@ std::vector<Sweep> readVelodyneSweeps(const std::filesystem::path& path, Velodyn
                                       const VelodyneCalibration& calibration, const DecoderSettings& settings = {},
                                       CaptureResult* result = nullptr);
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <vector>
 
-#include "client/sensors/velodyne_model.hpp"
+#include "shared/velodyne/velodyne_model.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 
 struct LaserCalibration {
   int laser_id = 0;
@@ -39,7 +39,10 @@ VelodyneCalibration readVelodyneCalibration(const std::filesystem::path& path, V
 /// The manuals' nominal table (vertical angles, and the VLP-32C's azimuth offsets) when no file is given.
 VelodyneCalibration nominalCalibration(VelodyneModel model);
 
+/// Writes `calibration` in the same ROS YAML format (atomically); throws std::runtime_error naming the file.
+void writeVelodyneCalibration(const std::filesystem::path& path, const VelodyneCalibration& calibration);
+
 /// ring = rank of vert_correction (ties by laser id), so ring 0 is the lowest beam, as the ROS driver numbers.
 void assignRingsByElevation(VelodyneCalibration& calibration);
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

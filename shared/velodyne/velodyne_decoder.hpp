@@ -18,12 +18,12 @@
 #include <limits>
 #include <vector>
 
-#include "client/sensors/velodyne_calibration.hpp"
-#include "client/sensors/velodyne_model.hpp"
-#include "client/sensors/velodyne_packet.hpp"
+#include "shared/velodyne/velodyne_calibration.hpp"
+#include "shared/velodyne/velodyne_model.hpp"
+#include "shared/velodyne/velodyne_packet.hpp"
 #include "shared/io/lidar_pcd.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 
 enum class AzimuthModel {
   kPerLaserTiming,     ///< each return at its own firing time's azimuth (the manuals' and ROS's model)
@@ -113,4 +113,4 @@ class VelodyneDecoder {
   std::vector<Sweep>* completed_ = nullptr;
 };
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 
 constexpr std::size_t kDataPacketSize = 1206;
 constexpr std::size_t kPositionPacketSize = 512;
@@ -53,4 +53,10 @@ struct PositionPacket {
 /// nullopt unless `size` is exactly kPositionPacketSize.
 std::optional<PositionPacket> parsePositionPacket(const std::uint8_t* data, std::size_t size);
 
-}  // namespace rivermap::sensors
+/// The packets as the sensor sends them (what a simulated sensor writes): `out` receives exactly
+/// kDataPacketSize / kPositionPacketSize bytes. The position packet's sentence gets CR LF and NUL padding; one
+/// longer than the packet holds is cut.
+void encodeDataPacket(const DataPacket& packet, std::uint8_t* out);
+void encodePositionPacket(const PositionPacket& packet, std::uint8_t* out);
+
+}  // namespace rivermap::velodyne

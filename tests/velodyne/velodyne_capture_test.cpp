@@ -7,11 +7,11 @@
 #include <filesystem>
 #include <string>
 
-#include "client/sensors/velodyne_capture.hpp"
-#include "tests/sensors/sensors_test_support.hpp"
+#include "shared/velodyne/velodyne_capture.hpp"
+#include "tests/support/velodyne_packets.hpp"
 #include "tests/support/test_support.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 namespace {
 
 namespace fs = std::filesystem;
@@ -29,11 +29,11 @@ struct RealCase {
   double min_range_m, max_range_m;
 };
 
-class sensors_RealCapture : public ::testing::TestWithParam<RealCase> {};
+class velodyne_RealCapture : public ::testing::TestWithParam<RealCase> {};
 
 // Truths from an independent reading of the files (Python struct over the pcap records): 84 data packets of
 // 12 x 32 returns, one azimuth wrap each; every non-zero distance x 2 mm inside [min, max].
-TEST_P(sensors_RealCapture, CountsSweepsAndRanges) {
+TEST_P(velodyne_RealCapture, CountsSweepsAndRanges) {
   const auto c = GetParam();
   CaptureResult result;
   const auto sweeps = readVelodyneSweeps(kVelodyne + c.file, VelodyneModel::kVlp16, vlp16Calibration(), {}, &result);
@@ -65,11 +65,11 @@ TEST_P(sensors_RealCapture, CountsSweepsAndRanges) {
               sweeps[1].cloud.size(), min_range, max_range);
 }
 
-INSTANTIATE_TEST_SUITE_P(Files, sensors_RealCapture,
+INSTANTIATE_TEST_SUITE_P(Files, velodyne_RealCapture,
                          ::testing::Values(RealCase{"vlp16_example.pcap", 84, 0, 31630, 9895, 2.062, 19.920},
                                            RealCase{"vlp16_b.pcap", 84, 16, 19579, 5602, 2.430, 109.848}));
 
-TEST(sensors_RealCapture, PositionPacketsWithoutGnssGiveTheHostClock) {
+TEST(velodyne_RealCapture, PositionPacketsWithoutGnssGiveTheHostClock) {
   const auto survey = surveyVelodyneCapture(kVelodyne + "vlp16_b.pcap");
   EXPECT_EQ(survey.position_packets, 16u);
   EXPECT_FALSE(survey.pps_locked);
@@ -79,7 +79,7 @@ TEST(sensors_RealCapture, PositionPacketsWithoutGnssGiveTheHostClock) {
   EXPECT_NEAR(*survey.first_data_host_s, 1415644617.383637, 1e-6);
 }
 
-TEST(sensors_VelodyneClock, HourFromTheReferenceAndRollover) {
+TEST(velodyne_VelodyneClock, HourFromTheReferenceAndRollover) {
   // 596.380001 s past some hour; 11:15:00 UTC on 2018-05-03 is nearest to 11:09:56, 11:40:06 to 12:09:56.
   EXPECT_NEAR(nearestHourStamp_s(596380001u, 1525345200.0 + 900.0), 1525345200.0 + 596.380001, 1e-6);
   EXPECT_NEAR(nearestHourStamp_s(596380001u, 1525347606.0), 1525348800.0 + 596.380001, 1e-6);
@@ -92,7 +92,7 @@ TEST(sensors_VelodyneClock, HourFromTheReferenceAndRollover) {
   EXPECT_NEAR(host.stamp_s(1500000u, 7777.0), 5000.75, 1e-9);  // sensor deltas, not the host's jitter
 }
 
-TEST(sensors_VelodyneClock, HourReferenceRule) {
+TEST(velodyne_VelodyneClock, HourReferenceRule) {
   CaptureSurvey survey;
   survey.first_data_host_s = 1000.0;
   EXPECT_EQ(*hourReference_s(survey, std::nullopt), 1000.0);
@@ -105,9 +105,9 @@ TEST(sensors_VelodyneClock, HourReferenceRule) {
   EXPECT_EQ(resolveClock(LidarClock::kHost, survey), LidarClock::kHost);
 }
 
-class sensors_MalformedCapture : public rivermap::test::TempDirTest {};
+class velodyne_MalformedCapture : public rivermap::test::TempDirTest {};
 
-TEST_F(sensors_MalformedCapture, OtherTrafficWrongSizesFragmentsAndSnappedRecordsAreCounted) {
+TEST_F(velodyne_MalformedCapture, OtherTrafficWrongSizesFragmentsAndSnappedRecordsAreCounted) {
   const fs::path file = path("mixed.pcap");
   {
     fake::PcapWriter writer(file);
@@ -141,7 +141,7 @@ TEST_F(sensors_MalformedCapture, OtherTrafficWrongSizesFragmentsAndSnappedRecord
   EXPECT_EQ(sweeps[0].cloud.size(), 768u);
 }
 
-TEST_F(sensors_MalformedCapture, TruncatedFileKeepsWhatCameBefore) {
+TEST_F(velodyne_MalformedCapture, TruncatedFileKeepsWhatCameBefore) {
   const fs::path file = path("cut.pcap");
   fs::copy_file(kVelodyne + "vlp16_example.pcap", file);
   // 24-byte file header, then records of 16 + 1248 bytes: cut inside record 41.
@@ -159,7 +159,7 @@ TEST_F(sensors_MalformedCapture, TruncatedFileKeepsWhatCameBefore) {
   EXPECT_EQ(result.source.data_packets, 0u);
 }
 
-TEST_F(sensors_MalformedCapture, NotACaptureIsAnErrorNamingTheFile) {
+TEST_F(velodyne_MalformedCapture, NotACaptureIsAnErrorNamingTheFile) {
   const auto text = writeText("notes.pcap", "these are not packets\n");
   EXPECT_CONTAINS(rivermap::test::errorOf([&] { surveyVelodyneCapture(text); }), "notes.pcap: cannot read as a pcap capture");
   EXPECT_CONTAINS(rivermap::test::errorOf([&] { surveyVelodyneCapture(path("absent.pcap")); }), "absent.pcap");
@@ -168,4 +168,4 @@ TEST_F(sensors_MalformedCapture, NotACaptureIsAnErrorNamingTheFile) {
 }
 
 }  // namespace
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -11,7 +11,7 @@
 #include <optional>
 #include <string_view>
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 
 enum class VelodyneModel { kVlp16, kVlp32c, kHdl32e };
 
@@ -40,4 +40,4 @@ double firingOffset_s(VelodyneModel model, bool dual, int block, int channel);
 /// Data packets per second the sensor sends (independent of the rotation rate): 12 blocks of firings per packet.
 double packetRate_hz(VelodyneModel model, bool dual);
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -1,5 +1,5 @@
 #pragma once
-// Velodyne packets from a capture file or from the live sensor, sorted by UDP destination port and size: data
+// Velodyne packets from a capture file (and, in client/sensors, from the live sensor), sorted by UDP destination port and size: data
 // packets (1206 bytes, port 2368) and position packets (512 bytes, port 8308). Other traffic and datagrams of
 // the wrong size on those ports are counted and skipped.
 #include <cstddef>
@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "client/sensors/pcap_reader.hpp"
-#include "client/sensors/velodyne_packet.hpp"
+#include "shared/velodyne/pcap_reader.hpp"
+#include "shared/velodyne/velodyne_packet.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 
 enum class PacketKind { kData, kPosition };
 
@@ -43,6 +43,9 @@ class VelodynePcapSource {
   explicit VelodynePcapSource(const std::filesystem::path& path, VelodynePorts ports = {});
   /// The next Velodyne packet; false at the end (a truncated file ends early: pcapStats().file_truncated).
   bool next(VelodynePacket& out);
+  /// Byte offset of the next record, and a jump to one (PcapReader::tell, seek).
+  std::uint64_t tell() const { return reader_.tell(); }
+  void seek(std::uint64_t offset) { reader_.seek(offset); }
   const SourceStats& stats() const { return stats_; }
   const PcapStats& pcapStats() const { return reader_.stats(); }
 
@@ -52,35 +55,4 @@ class VelodynePcapSource {
   SourceStats stats_;
 };
 
-struct UdpSourceSettings {
-  std::string bind_address = "0.0.0.0";  ///< the sensor sends to broadcast or to this host
-  VelodynePorts ports;                   ///< 0 binds an ephemeral port (tests), see dataPort()
-  int receive_buffer_bytes = 8 << 20;    ///< a VLP-32C in dual mode sends ~3.6 MB/s; a stalled reader must not drop
-};
-
-/// Live packets from non-blocking UDP sockets with a timeout. Throws std::runtime_error naming the address and
-/// port when a socket cannot be bound.
-class VelodyneUdpSource {
- public:
-  explicit VelodyneUdpSource(const UdpSourceSettings& settings = {});
-  ~VelodyneUdpSource();
-  VelodyneUdpSource(const VelodyneUdpSource&) = delete;
-  VelodyneUdpSource& operator=(const VelodyneUdpSource&) = delete;
-
-  /// Waits up to `timeout_s` for a packet; false when none came.
-  bool next(VelodynePacket& out, double timeout_s);
-  std::uint16_t dataPort() const { return data_port_; }
-  std::uint16_t positionPort() const { return position_port_; }
-  const SourceStats& stats() const { return stats_; }
-
- private:
-  bool receiveFrom(int fd, VelodynePacket& out);
-
-  int data_fd_ = -1, position_fd_ = -1;
-  std::uint16_t data_port_ = 0, position_port_ = 0;
-  VelodynePorts ports_;
-  std::vector<std::uint8_t> buffer_;
-  SourceStats stats_;
-};
-
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -1,4 +1,4 @@
-#include "client/sensors/velodyne_source.hpp"
+#include "client/sensors/velodyne_udp_source.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -13,6 +13,9 @@
 #include <stdexcept>
 
 namespace rivermap::sensors {
+
+using velodyne::classifyDatagram;
+using velodyne::kDataPacketSize;
 namespace {
 
 constexpr std::size_t kMaxDatagram = 65536;
@@ -48,39 +51,6 @@ int bindUdp(const std::string& address, std::uint16_t port, int buffer_bytes, st
 }
 
 }  // namespace
-
-bool classifyDatagram(std::uint16_t destination_port, std::size_t size, const VelodynePorts& ports, PacketKind& kind,
-                      SourceStats& stats) {
-  if (destination_port == ports.data) {
-    if (size != kDataPacketSize) return ++stats.wrong_size, false;
-    kind = PacketKind::kData;
-    ++stats.data_packets;
-    return true;
-  }
-  if (destination_port == ports.position) {
-    if (size != kPositionPacketSize) return ++stats.wrong_size, false;
-    kind = PacketKind::kPosition;
-    ++stats.position_packets;
-    return true;
-  }
-  ++stats.other_traffic;
-  return false;
-}
-
-VelodynePcapSource::VelodynePcapSource(const std::filesystem::path& path, VelodynePorts ports)
-    : reader_(path), ports_(ports) {}
-
-bool VelodynePcapSource::next(VelodynePacket& out) {
-  UdpDatagram datagram;
-  while (reader_.next(datagram)) {
-    if (!classifyDatagram(datagram.destination_port, datagram.size, ports_, out.kind, stats_)) continue;
-    out.host_stamp_s = datagram.capture_stamp_s;
-    out.data = datagram.payload;
-    out.size = datagram.size;
-    return true;
-  }
-  return false;
-}
 
 VelodyneUdpSource::VelodyneUdpSource(const UdpSourceSettings& settings)
     : ports_(settings.ports), buffer_(kMaxDatagram) {

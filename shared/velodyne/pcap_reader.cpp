@@ -1,12 +1,13 @@
-#include "client/sensors/pcap_reader.hpp"
+#include "shared/velodyne/pcap_reader.hpp"
 
 #include <pcap/pcap.h>
 
+#include <cstdio>
 #include <string>
 
 #include "shared/core/input_error.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 namespace {
 
 constexpr std::size_t kEthernetHeader = 14, kVlanTag = 4, kSllHeader = 16, kLoopbackHeader = 4;
@@ -72,6 +73,19 @@ bool readableLinkType(int link_type) {
 }
 
 }  // namespace
+
+std::uint64_t PcapReader::tell() const {
+  const long at = std::ftell(pcap_file(handle_));
+  return at < 0 ? 0 : static_cast<std::uint64_t>(at);
+}
+
+void PcapReader::seek(std::uint64_t offset) {
+  std::FILE* file = pcap_file(handle_);
+  if (std::fseek(file, 0, SEEK_END) != 0 || static_cast<std::uint64_t>(std::ftell(file)) < offset ||
+      std::fseek(file, static_cast<long>(offset), SEEK_SET) != 0)
+    throw InputError(path_.string() + ": no record at byte " + std::to_string(offset));
+  stats_.file_truncated = false;
+}
 
 PcapReader::PcapReader(const std::filesystem::path& path) : path_(path) {
   char error[PCAP_ERRBUF_SIZE] = {};
@@ -155,4 +169,4 @@ bool PcapReader::parseRecord(const std::uint8_t* data, std::size_t captured, std
   return true;
 }
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

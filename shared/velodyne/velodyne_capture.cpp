@@ -1,4 +1,4 @@
-#include "client/sensors/velodyne_capture.hpp"
+#include "shared/velodyne/velodyne_capture.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include "shared/nmea/nmea_log.hpp"
 #include "shared/nmea/nmea_sentence.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 namespace {
 
 void notePositionPacket(const PositionPacket& position, CaptureSurvey& survey, nmea::NmeaParser& parser) {
@@ -104,4 +104,4 @@ std::vector<Sweep> readVelodyneSweeps(const std::filesystem::path& path, Velodyn
   return sweeps;
 }
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string_view>
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 
 enum class LidarClock {
   kAuto,  ///< kGnss if any position packet says PPS locked, else kHost
@@ -41,4 +41,4 @@ class VelodyneClock {
   std::uint32_t last_us_ = 0;
 };
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -1,9 +1,9 @@
-#include "client/sensors/velodyne_clock.hpp"
+#include "shared/velodyne/velodyne_clock.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 namespace {
 
 constexpr double kHour_s = 3600.0;
@@ -51,4 +51,4 @@ double VelodyneClock::stamp_s(std::uint32_t us_past_hour, double host_stamp_s) {
   return base_s_ + us_past_hour * 1e-6;
 }
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

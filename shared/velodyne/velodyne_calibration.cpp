@@ -1,4 +1,4 @@
-#include "client/sensors/velodyne_calibration.hpp"
+#include "shared/velodyne/velodyne_calibration.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -8,8 +8,9 @@
 #include <string>
 
 #include "shared/core/input_error.hpp"
+#include "shared/io/atomic_file.hpp"
 
-namespace rivermap::sensors {
+namespace rivermap::velodyne {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
@@ -138,6 +139,28 @@ VelodyneCalibration nominalCalibration(VelodyneModel model) {
   return calibration;
 }
 
+void writeVelodyneCalibration(const std::filesystem::path& path, const VelodyneCalibration& calibration) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap << YAML::Key << "distance_resolution" << YAML::Value << calibration.distance_resolution_m;
+  out << YAML::Key << "num_lasers" << YAML::Value << calibration.lasers.size();
+  out << YAML::Key << "lasers" << YAML::Value << YAML::BeginSeq;
+  for (const auto& laser : calibration.lasers) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "laser_id" << YAML::Value << laser.laser_id;
+    out << YAML::Key << "rot_correction" << YAML::Value << laser.rot_correction_rad;
+    out << YAML::Key << "vert_correction" << YAML::Value << laser.vert_correction_rad;
+    out << YAML::Key << "dist_correction" << YAML::Value << laser.dist_correction_m;
+    out << YAML::Key << "dist_correction_x" << YAML::Value << laser.dist_correction_x_m;
+    out << YAML::Key << "dist_correction_y" << YAML::Value << laser.dist_correction_y_m;
+    out << YAML::Key << "two_pt_correction_available" << YAML::Value << laser.two_pt_correction_available;
+    out << YAML::Key << "vert_offset_correction" << YAML::Value << laser.vert_offset_correction_m;
+    out << YAML::Key << "horiz_offset_correction" << YAML::Value << laser.horiz_offset_correction_m;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  io::writeFileAtomically(path, std::string(out.c_str()) + "\n");
+}
+
 void assignRingsByElevation(VelodyneCalibration& calibration) {
   auto& lasers = calibration.lasers;
   std::vector<size_t> order(lasers.size());
@@ -148,4 +171,4 @@ void assignRingsByElevation(VelodyneCalibration& calibration) {
   for (size_t rank = 0; rank < order.size(); ++rank) lasers[order[rank]].ring = static_cast<std::uint16_t>(rank);
 }
 
-}  // namespace rivermap::sensors
+}  // namespace rivermap::velodyne

@@ -1,8 +1,11 @@
 #include "shared/dataset/pass_dataset.hpp"
 
+#include <mutex>
+
 #include "shared/core/input_error.hpp"
 #include "shared/io/section_labels_csv.hpp"
 #include "shared/io/tum_trajectory.hpp"
+#include "shared/velodyne/capture_sweep_reader.hpp"
 
 namespace rivermap::dataset {
 
@@ -11,6 +14,18 @@ void requireFile(const std::filesystem::path& path, const std::string& what) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path.string() + ": missing (" + what + ")");
 }
 }  // namespace
+
+struct PassDataset::CaptureFrames {
+  std::mutex mutex;  // one decoder per capture; sweeps decode one at a time
+  std::unique_ptr<velodyne::CaptureSweepReader> reader;
+};
+
+std::uint64_t captureOffset(const FrameEntry& frame, const std::string& where) {
+  const std::string& f = frame.file;
+  if (f.size() < 2 || f[0] != '@' || f.find_first_not_of("0123456789", 1) != std::string::npos)
+    throw InputError(where + ": frame " + std::to_string(frame.index) + ": file '" + f + "' is not a capture offset '@<bytes>'");
+  return std::stoull(f.substr(1));
+}
 
 PassDataset PassDataset::open(const std::filesystem::path& folder) {
   PassDataset d;
@@ -22,7 +37,12 @@ PassDataset PassDataset::open(const std::filesystem::path& folder) {
     const auto dir = folder / lidar.frames_dir;
     requireFile(dir / "frames.csv", "frame index of " + lidar.name);
     auto frames = readFrameIndex(dir / "frames.csv");
-    for (const auto& f : frames) requireFile(dir / f.file, "frame " + std::to_string(f.index) + " of " + lidar.name);
+    if (!lidar.capture.empty()) {
+      d.captures_[lidar.name] = openCapture(folder, lidar);
+      for (const auto& f : frames) captureOffset(f, (dir / "frames.csv").string());
+    } else {
+      for (const auto& f : frames) requireFile(dir / f.file, "frame " + std::to_string(f.index) + " of " + lidar.name);
+    }
     if (!lidar.ground_truth.empty()) requireFile(folder / lidar.ground_truth, "ground truth of " + lidar.name);
     d.frames_[lidar.name] = std::move(frames);
   }
@@ -42,6 +62,9 @@ const std::vector<FrameEntry>& PassDataset::frames(const std::string& lidar) con
 }
 
 std::filesystem::path PassDataset::framePath(const std::string& lidar, std::size_t index) const {
+  if (isCapture(lidar))
+    throw InputError(folder_.string() + ": " + lidar + " is kept as a capture (" + manifest_.lidar(lidar).capture +
+                     "), not as PCD sweeps");
   const auto& list = frames(lidar);
   if (index >= list.size())
     throw InputError(folder_.string() + ": " + lidar + " has " + std::to_string(list.size()) + " frames, asked for " +
@@ -50,7 +73,31 @@ std::filesystem::path PassDataset::framePath(const std::string& lidar, std::size
 }
 
 void PassDataset::loadFrame(const std::string& lidar, std::size_t index, io::LidarCloud& cloud) const {
-  io::readLidarPcd(framePath(lidar, index), cloud);
+  const auto capture = captures_.find(lidar);
+  if (capture == captures_.end()) return io::readLidarPcd(framePath(lidar, index), cloud);
+  const auto& list = frames(lidar);
+  if (index >= list.size())
+    throw InputError(folder_.string() + ": " + lidar + " has " + std::to_string(list.size()) + " frames, asked for " +
+                     std::to_string(index));
+  const std::uint64_t offset = captureOffset(list[index], lidar + " frames.csv");
+  std::lock_guard<std::mutex> lock(capture->second->mutex);
+  capture->second->reader->read(offset, list[index].stamp_s, cloud);
+}
+
+std::shared_ptr<PassDataset::CaptureFrames> PassDataset::openCapture(const std::filesystem::path& folder,
+                                                                     const LidarEntry& lidar) {
+  const auto model = velodyne::parseVelodyneModel(lidar.model);
+  if (!model) throw InputError(folder.string() + ": lidar " + lidar.name + ": unknown model '" + lidar.model + "'");
+  requireFile(folder / lidar.capture, "capture of " + lidar.name);
+  velodyne::VelodyneCalibration calibration = velodyne::nominalCalibration(*model);
+  if (!lidar.calibration.empty()) {
+    requireFile(folder / lidar.calibration, "calibration of " + lidar.name);
+    calibration = velodyne::readVelodyneCalibration(folder / lidar.calibration, *model);
+  }
+  auto frames = std::make_shared<CaptureFrames>();
+  const velodyne::VelodynePorts ports{static_cast<std::uint16_t>(lidar.data_port), static_cast<std::uint16_t>(lidar.position_port)};
+  frames->reader = std::make_unique<velodyne::CaptureSweepReader>(folder / lidar.capture, *model, calibration, ports);
+  return frames;
 }
 
 Trajectory PassDataset::lidarGroundTruth(const std::string& lidar) const {

@@ -61,14 +61,19 @@ Eigen::Vector3d PassManifest::leverArmAntennaToLidar_m(const std::string& lidar_
 
 void writeManifest(const std::filesystem::path& path, const PassManifest& m) {
   json lidars = json::array();
-  for (const auto& l : m.lidars)
-    lidars.push_back({{"name", l.name}, {"model", l.model}, {"rate_hz", l.rate_hz},
-                      {"T_body_sensor", transformToJson(l.T_body_sensor)}, {"frames_dir", l.frames_dir},
-                      {"ground_truth", l.ground_truth},
-                      {"lever_arm_antenna_to_sensor_m", [&] {
-                         const Eigen::Vector3d v = l.T_body_sensor.translation() - m.gnss.T_body_antenna.translation();
-                         return std::vector<double>{v.x(), v.y(), v.z()};
-                       }()}});
+  for (const auto& l : m.lidars) {
+    json entry = {{"name", l.name}, {"model", l.model}, {"rate_hz", l.rate_hz},
+                  {"T_body_sensor", transformToJson(l.T_body_sensor)}, {"frames_dir", l.frames_dir},
+                  {"ground_truth", l.ground_truth},
+                  {"lever_arm_antenna_to_sensor_m", [&] {
+                     const Eigen::Vector3d v = l.T_body_sensor.translation() - m.gnss.T_body_antenna.translation();
+                     return std::vector<double>{v.x(), v.y(), v.z()};
+                   }()}};
+    if (!l.capture.empty())
+      entry["capture"] = {{"file", l.capture}, {"calibration", l.calibration}, {"data_port", l.data_port},
+                          {"position_port", l.position_port}};
+    lidars.push_back(entry);
+  }
   const json root = {
       {"format", "rivermap-pass"}, {"format_version", m.format_version}, {"scenario", m.scenario}, {"pass", m.pass},
       {"direction", m.direction}, {"start_utc", m.start_utc}, {"start_stamp_s", m.start_stamp_s},
@@ -110,6 +115,16 @@ PassManifest readManifest(const std::filesystem::path& path) {
     l.T_body_sensor = transformFromJson(field(lidars[i], "T_body_sensor", at), at + ".T_body_sensor");
     l.frames_dir = value<std::string>(lidars[i], "frames_dir", at);
     l.ground_truth = value<std::string>(lidars[i], "ground_truth", at);
+    if (lidars[i].contains("capture")) {  // optional: PCD sweeps without it
+      const json& capture = lidars[i].at("capture");
+      const std::string cat = at + ".capture";
+      l.capture = value<std::string>(capture, "file", cat);
+      l.calibration = value<std::string>(capture, "calibration", cat);
+      l.data_port = value<int>(capture, "data_port", cat);
+      l.position_port = value<int>(capture, "position_port", cat);
+      for (int port : {l.data_port, l.position_port})
+        if (port <= 0 || port > 65535) throw InputError(cat + ": port " + std::to_string(port) + " is not a UDP port");
+    }
     m.lidars.push_back(l);
   }
   const json& gnss = field(root, "gnss", where);

@@ -19,6 +19,12 @@ struct LidarEntry {
   Eigen::Isometry3d T_body_sensor = Eigen::Isometry3d::Identity();
   std::string frames_dir;    ///< e.g. "lidar/vlp32c" (frames.csv and one PCD per sweep)
   std::string ground_truth;  ///< TUM of T_map_sensor at the frame stamps; empty for real recordings
+  /// The LiDAR kept as the packets it sent instead of PCD sweeps: a pcap capture (frames.csv then names each
+  /// sweep by the byte offset of its first record, "@<offset>"), its calibration (ROS velodyne YAML; "" = the
+  /// model's nominal one) and its UDP ports. Empty: PCD sweeps.
+  std::string capture;
+  std::string calibration;
+  int data_port = 2368, position_port = 8308;
 };
 
 struct GnssEntry {

@@ -1,7 +1,11 @@
 #include "shared/sim/lidar_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+
+#include "shared/core/input_error.hpp"
+#include "shared/velodyne/velodyne_model.hpp"
 
 namespace rivermap::sim {
 
@@ -10,19 +14,28 @@ constexpr double kMixedPixelJump_m = 0.5;
 constexpr float kWaterIntensity = 3.0f;
 }  // namespace
 
+double azimuthStep_deg(const LidarConfig& config) {
+  if (config.azimuth_step_deg > 0.0) return config.azimuth_step_deg;
+  const auto model = velodyne::parseVelodyneModel(config.model);
+  if (!model) throw InputError("lidar '" + config.name + "': unknown model '" + config.model + "'");
+  const double sequence_s = velodyne::blockDuration_s(*model) / velodyne::sequencesPerBlock(*model);
+  return 360.0 * config.rate_hz * sequence_s;
+}
+
 LidarModel::LidarModel(const LidarConfig& config, const RayCaster& caster, double water_level_m)
     : config_(config), caster_(caster), water_level_m_(water_level_m), beams_(velodyneBeams(config.model)),
-      steps_(static_cast<std::size_t>(std::lround(360.0 / config.azimuth_step_deg))),
+      steps_(static_cast<std::size_t>(std::lround(360.0 / azimuthStep_deg(config)))),
       T_body_sensor_(config.T_body_sensor.transform()) {}
 
-ScanCounts LidarModel::scan(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, io::LidarCloud& cloud) const {
+template <typename OnReturn>
+ScanCounts LidarModel::fire(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, OnReturn&& on_return) const {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> range_noise(0.0, config_.range_noise_m);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   ScanCounts counts;
-  cloud.clear();
   const double step_s = sweepDuration_s() / static_cast<double>(steps_);
   const double step_rad = 2.0 * M_PI / static_cast<double>(steps_);
+  const double spin_rad_per_s = 2.0 * M_PI * config_.rate_hz;
   std::vector<double> previous_range(beams_.size(), -1.0);  // per laser, for mixed pixels at edges
   for (std::size_t k = 0; k < steps_; ++k) {
     const double t_step = static_cast<double>(k) * step_s;
@@ -32,8 +45,9 @@ ScanCounts LidarModel::scan(const BoatTrajectory& boat, double stamp_s, std::uin
     for (std::size_t laser = 0; laser < beams_.size(); ++laser) {
       const LaserBeam& beam = beams_[laser];
       ++counts.rays;
-      // Clockwise rotor, x forward, y left (the ROS velodyne convention).
-      const double azimuth = rotor_rad + beam.azimuth_offset_rad;
+      // Clockwise rotor, x forward, y left (the ROS velodyne convention); the rotor turns on while the lasers
+      // of a sequence fire one after another.
+      const double azimuth = rotor_rad + spin_rad_per_s * beam.firing_offset_s + beam.azimuth_offset_rad;
       const Eigen::Vector3d d_sensor(std::cos(beam.elevation_rad) * std::cos(azimuth),
                                      -std::cos(beam.elevation_rad) * std::sin(azimuth), std::sin(beam.elevation_rad));
       const Eigen::Vector3d d_map = T_map_sensor.linear() * d_sensor;
@@ -75,13 +89,34 @@ ScanCounts LidarModel::scan(const BoatTrajectory& boat, double stamp_s, std::uin
       }
       range += range_noise(rng);
       if (range < config_.min_range_m || range > config_.max_range_m) continue;
-      const Eigen::Vector3f p = (d_sensor * range).cast<float>();
-      cloud.push_back({p.x(), p.y(), p.z(), intensity, beam.ring, static_cast<float>(t_step + beam.firing_offset_s)});
+      on_return(k, laser, d_sensor, range, intensity, t_step + beam.firing_offset_s);
       ++counts.returns;
       counts.water_returns += water ? 1 : 0;
     }
   }
   return counts;
+}
+
+ScanCounts LidarModel::scan(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, io::LidarCloud& cloud) const {
+  cloud.clear();
+  return fire(boat, stamp_s, seed,
+              [&](std::size_t, std::size_t laser, const Eigen::Vector3d& d_sensor, double range, float intensity, double t_s) {
+                const Eigen::Vector3f p = (d_sensor * range).cast<float>();
+                cloud.push_back({p.x(), p.y(), p.z(), intensity, beams_[laser].ring, static_cast<float>(t_s)});
+              });
+}
+
+ScanCounts LidarModel::scanFirings(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, SweepFirings& firings) const {
+  firings.steps = steps_;
+  firings.lasers = beams_.size();
+  firings.range_m.assign(steps_ * beams_.size(), 0.0f);
+  firings.intensity.assign(steps_ * beams_.size(), 0);
+  return fire(boat, stamp_s, seed,
+              [&](std::size_t k, std::size_t laser, const Eigen::Vector3d&, double range, float intensity, double) {
+                const std::size_t at = k * beams_.size() + laser;
+                firings.range_m[at] = static_cast<float>(range);
+                firings.intensity[at] = static_cast<std::uint8_t>(std::clamp(intensity, 0.0f, 255.0f));
+              });
 }
 
 }  // namespace rivermap::sim

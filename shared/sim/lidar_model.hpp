@@ -17,12 +17,27 @@ struct ScanCounts {
   std::size_t rays = 0, returns = 0, water_returns = 0, spikes = 0, mixed_pixels = 0, dropped = 0;
 };
 
+/// One sweep as the sensor fires it, for writing packets: step k (rotor azimuth k * 360 / steps deg, at
+/// k * sweep / steps after the sweep's start), laser id l at [k * lasers + l]; range 0 = no return.
+struct SweepFirings {
+  std::size_t steps = 0, lasers = 0;
+  std::vector<float> range_m;
+  std::vector<std::uint8_t> intensity;  ///< the point's intensity, 0..255 (the packets' reflectivity)
+};
+
+/// The rotor step of `config` [deg]: its own, or the sensor's firing-sequence time at its rate.
+double azimuthStep_deg(const LidarConfig& config);
+
 class LidarModel {
  public:
   LidarModel(const LidarConfig& config, const RayCaster& caster, double water_level_m);
 
   /// One sweep starting at `stamp_s`. `cloud` is cleared and refilled (its capacity is reused).
   ScanCounts scan(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, io::LidarCloud& cloud) const;
+  /// The same sweep (the same seed gives the same returns) as firings, for a capture.
+  ScanCounts scanFirings(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, SweepFirings& firings) const;
+  const std::vector<LaserBeam>& beams() const { return beams_; }
+  std::size_t stepsPerSweep() const { return steps_; }
 
   double sweepDuration_s() const { return 1.0 / config_.rate_hz; }
   std::size_t raysPerSweep() const { return beams_.size() * steps_; }
@@ -35,6 +50,9 @@ class LidarModel {
   std::vector<LaserBeam> beams_;
   std::size_t steps_;
   Eigen::Isometry3d T_body_sensor_;
+
+  template <typename OnReturn>
+  ScanCounts fire(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, OnReturn&& on_return) const;
 };
 
 }  // namespace rivermap::sim

@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <mutex>
@@ -21,10 +23,16 @@
 #include "shared/sim/lidar_model.hpp"
 #include "shared/sim/ray_caster.hpp"
 #include "shared/sim/section_labeler.hpp"
+#include "shared/sim/simulated_capture.hpp"
+#include "shared/velodyne/velodyne_calibration.hpp"
 
 namespace rivermap::sim {
 
 namespace {
+
+// A capture's ports: each LiDAR of the boat on its own pair, as installations configure them; the first on the
+// Velodyne defaults, the next two ports up each.
+constexpr int kFirstDataPort = 2368, kFirstPositionPort = 8308;
 
 // Seeds of independent streams (route, GNSS, each sweep) so that the output does not depend on threads.
 std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b) {
@@ -101,6 +109,57 @@ RenderedLidar renderLidar(const LidarModel& model, const BoatTrajectory& boat, c
   out.summary.mean_points = stamps.empty() ? 0.0 : points / static_cast<double>(stamps.size());
   out.summary.render_seconds = static_cast<double>(render_ns.load()) * 1e-9;
   out.summary.rays = rays;
+  return out;
+}
+
+// Capture: sweeps rendered in parallel a chunk at a time, then packed into packets in time order. The sensor
+// echoes the receiver's $GPRMC of each whole second in its position packets.
+RenderedLidar renderCapture(const LidarModel& model, const BoatTrajectory& boat, const std::vector<double>& stamps,
+                            const std::filesystem::path& pcap, const dataset::LidarEntry& entry,
+                            const std::vector<nmea::GnssFix>& fixes, std::uint64_t seed, const GenerateOptions& options) {
+  RenderedLidar out;
+  out.frames.resize(stamps.size());
+  velodyne::UdpEndpoints data, position;
+  data.source_port = data.destination_port = static_cast<std::uint16_t>(entry.data_port);
+  position.source_port = position.destination_port = static_cast<std::uint16_t>(entry.position_port);
+  SimulatedCapture capture(pcap, model.config(), model.stepsPerSweep(), data, position);
+  const int threads = std::max(1, options.threads);
+  const std::size_t chunk = static_cast<std::size_t>(threads) * 4;
+  std::vector<SweepFirings> firings(chunk);
+  std::vector<ScanCounts> counts(chunk);
+  std::size_t next_fix = 0;
+  std::atomic<long long> render_ns{0};
+  for (std::size_t first = 0; first < stamps.size(); first += chunk) {
+    const std::size_t n = std::min(chunk, stamps.size() - first);
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t)
+      pool.emplace_back([&, t] {
+        for (std::size_t j = static_cast<std::size_t>(t); j < n; j += static_cast<std::size_t>(threads)) {
+          const auto start = std::chrono::steady_clock::now();
+          counts[j] = model.scanFirings(boat, stamps[first + j], mixSeed(seed, first + j), firings[j]);
+          render_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count();
+        }
+      });
+    for (auto& th : pool) th.join();
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t i = first + j;
+      for (; next_fix < fixes.size() && fixes[next_fix].stamp_s <= stamps[i]; ++next_fix)
+        if (std::abs(fixes[next_fix].stamp_s - std::round(fixes[next_fix].stamp_s)) < 1e-6) {
+          nmea::GnssFix rmc = fixes[next_fix];
+          rmc.talker = "GP";  // a Velodyne expects $GPRMC
+          capture.setRmc(nmea::formatRmc(rmc));
+        }
+      out.frames[i] = {i, stamps[i], "@" + std::to_string(capture.addSweep(stamps[i], firings[j])), counts[j].returns};
+      out.summary.rays += counts[j].rays;
+    }
+    report(options, "lidar " + model.config().name, static_cast<double>(first + n) / static_cast<double>(stamps.size()));
+  }
+  capture.commit();
+  double points = 0.0;
+  for (const auto& f : out.frames) points += static_cast<double>(f.points);
+  out.summary.frames = stamps.size();
+  out.summary.mean_points = stamps.empty() ? 0.0 : points / static_cast<double>(stamps.size());
+  out.summary.render_seconds = static_cast<double>(render_ns.load()) * 1e-9;
   return out;
 }
 
@@ -217,14 +276,29 @@ PassSummary generatePass(const ScenarioConfig& scenario, const World& world, std
       const double period = 1.0 / lidar.rate_hz;
       const std::vector<double> stamps = regularStamps(start, end - period, period);
       if (label_stamps.empty()) label_stamps = stamps;
-      dataset::LidarEntry entry{lidar.name, lidar.model, lidar.rate_hz, lidar.T_body_sensor.transform(),
-                                "lidar/" + lidar.name, "ground_truth/T_map_" + lidar.name + ".tum"};
+      dataset::LidarEntry entry;
+      entry.name = lidar.name;
+      entry.model = lidar.model;
+      entry.rate_hz = lidar.rate_hz;
+      entry.T_body_sensor = lidar.T_body_sensor.transform();
+      entry.frames_dir = "lidar/" + lidar.name;
+      entry.ground_truth = "ground_truth/T_map_" + lidar.name + ".tum";
       io::writeTum(dir / entry.ground_truth, sampleTrajectory(boat, stamps, entry.T_body_sensor));
       std::filesystem::create_directories(dir / entry.frames_dir);
+      if (options.write_lidar && options.lidar_format == LidarFormat::kCapture) {
+        entry.capture = entry.frames_dir + "/capture.pcap";
+        entry.calibration = entry.frames_dir + "/calibration.yaml";
+        entry.data_port = kFirstDataPort + 2 * static_cast<int>(manifest.lidars.size());
+        entry.position_port = kFirstPositionPort + 2 * static_cast<int>(manifest.lidars.size());
+        velodyne::writeVelodyneCalibration(dir / entry.calibration,
+                                           velodyne::nominalCalibration(*velodyne::parseVelodyneModel(lidar.model)));
+      }
       if (options.write_lidar) {
         const LidarModel model(lidar, caster, pass.water_level_m);
-        RenderedLidar rendered = renderLidar(model, boat, stamps, dir / entry.frames_dir,
-                                             mixSeed(pass_seed, stableHash(lidar.name)), options);
+        const std::uint64_t lidar_seed = mixSeed(pass_seed, stableHash(lidar.name));
+        RenderedLidar rendered = options.lidar_format == LidarFormat::kCapture
+                                     ? renderCapture(model, boat, stamps, dir / entry.capture, entry, fixes, lidar_seed, options)
+                                     : renderLidar(model, boat, stamps, dir / entry.frames_dir, lidar_seed, options);
         dataset::writeFrameIndex(dir / entry.frames_dir / "frames.csv", rendered.frames);
         summary.lidars[lidar.name] = rendered.summary;
       } else {

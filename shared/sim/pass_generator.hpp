@@ -13,9 +13,15 @@
 
 namespace rivermap::sim {
 
+enum class LidarFormat {
+  kPcd,      ///< one PCD per sweep (points in the sensor frame, per-point time and ring)
+  kCapture,  ///< the sensor's packets in a pcap capture, as a real Velodyne sends them (about a fifth the size)
+};
+
 struct GenerateOptions {
   int threads = 2;               ///< sweeps are independent: each thread renders its own frames
   bool write_lidar = true;       ///< false: GNSS, ground truth and labels only (fast)
+  LidarFormat lidar_format = LidarFormat::kPcd;
   double max_duration_s = 0.0;   ///< > 0: stop the pass after this long
   std::function<void(const std::string& stage, double fraction)> progress;  ///< may be empty
 };

@@ -143,11 +143,12 @@ ExpresswayConfig parseExpressway(const json& j, const std::string& where) {
 }
 
 SpanConfig parseSpan(const json& j, const std::string& where) {
-  const Fields f(j, where, {"reach", "s_begin_m", "s_end_m"});
+  const Fields f(j, where, {"reach", "s_begin_m", "s_end_m", "bare"});
   SpanConfig s;
   f.get("reach", s.reach);
   f.get("s_begin_m", s.s_begin_m);
   f.get("s_end_m", s.s_end_m);
+  f.get("bare", s.bare);
   if (s.s_end_m <= s.s_begin_m) throw InputError(f.at("s_end_m") + ": must be after s_begin_m");
   return s;
 }
@@ -253,11 +254,11 @@ LidarConfig parseLidar(const json& j, const std::string& where) {
   f.get("mixed_pixel_probability", l.mixed_pixel_probability);
   f.get("water_return_probability", l.water_return_probability);
   f.get("water_return_max_range_m", l.water_return_max_range_m);
-  if (l.model != "VLP-32C" && l.model != "VLP-16")
-    throw InputError(f.at("model") + ": unknown model '" + l.model + "' (VLP-32C or VLP-16)");
+  if (l.model != "VLP-32C" && l.model != "VLP-16" && l.model != "HDL-32E")
+    throw InputError(f.at("model") + ": unknown model '" + l.model + "' (VLP-32C, VLP-16 or HDL-32E)");
   if (l.name.empty()) throw InputError(f.at("name") + ": required");
   requirePositive(l.rate_hz, f.at("rate_hz"));
-  requirePositive(l.azimuth_step_deg, f.at("azimuth_step_deg"));
+  if (l.azimuth_step_deg < 0.0) throw InputError(f.at("azimuth_step_deg") + ": must not be negative (0: the sensor's own)");
   return l;
 }
 

@@ -40,6 +40,7 @@ struct ExpresswayConfig {
 struct SpanConfig {
   std::string reach;
   double s_begin_m = 0.0, s_end_m = 0.0;
+  bool bare = false;  ///< monotonous spans: no buildings behind the walls either (the along-river axis unseen)
 };
 
 struct WorldConfig {
@@ -95,11 +96,13 @@ struct Extrinsics {
 
 struct LidarConfig {
   std::string name;            ///< folder name, e.g. "vlp32c"
-  std::string model;           ///< "VLP-32C" or "VLP-16"
+  std::string model;           ///< "VLP-32C", "VLP-16" or "HDL-32E"
   bool enabled = true;
   Extrinsics T_body_sensor;
   double rate_hz = 10.0;
-  double azimuth_step_deg = 0.2;
+  /// Rotor step between firing sequences; 0 = the sensor's own (its sequence time at rate_hz: 0.199 deg for
+  /// the VLP-16 and VLP-32C at 10 Hz, 0.166 deg for the HDL-32E), so a capture of it decodes as the real one.
+  double azimuth_step_deg = 0.0;
   double max_range_m = 200.0;
   double min_range_m = 1.0;
   double range_noise_m = 0.03;       ///< 1-sigma

@@ -51,6 +51,7 @@ struct World {
   std::vector<Reach> reaches;
   std::vector<Box> boxes;
   std::vector<ReachSpan> monotonous_banks;  ///< both banks without any feature
+  std::vector<ReachSpan> bare_banks;        ///< monotonous banks without buildings behind them either
   std::vector<ReachSpan> bridges;
   std::vector<ReachSpan> expressways;
 

@@ -25,7 +25,10 @@ class Builder {
 
   World build() {
     for (const auto& reach : config_.reaches) addReach(reach);
-    for (const auto& span : config_.monotonous) world_.monotonous_banks.push_back(span_of("monotonous", span.reach, span.s_begin_m, span.s_end_m));
+    for (const auto& span : config_.monotonous) {
+      world_.monotonous_banks.push_back(span_of("monotonous", span.reach, span.s_begin_m, span.s_end_m));
+      if (span.bare) world_.bare_banks.push_back(world_.monotonous_banks.back());
+    }
     for (size_t i = 0; i < world_.reaches.size(); ++i) addWalls(i);
     for (const auto& bridge : config_.bridges) addBridge(bridge);
     for (const auto& expressway : config_.expressways) addExpressway(expressway);
@@ -236,7 +239,9 @@ class Builder {
       for (double u : {-1.0, 1.0})
         for (double v : {-1.0, 1.0})
           clear = clear && world_.signedDistanceToWater_m(center + u * half_length * b.along + v * half_depth * b.into_river) > 1.0;
-      if (clear)
+      // Behind a bare bank there is nothing (the draws above are made anyway: other spans keep their world).
+      const bool behind_bare = inSpans(world_.bare_banks, reach.name, mid, half_length);
+      if (clear && !behind_bare)
         addBox(center, wallTop_m(reach, side, mid), wallTop_m(reach, side, mid) + height, half_length, half_depth,
                b.heading_rad, SurfaceClass::kBuilding, 0.25f);
       s += 2.0 * half_length + uniform(config_.building_gap_m);

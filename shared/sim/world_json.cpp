@@ -59,7 +59,8 @@ void writeWorldJson(const std::filesystem::path& path, const World& world, const
   const json root = {{"format", "rivermap-world"}, {"format_version", 1}, {"passes", pass_names},
                      {"reaches", reaches}, {"bridges", spansToJson(world.bridges)},
                      {"expressways", spansToJson(world.expressways)},
-                     {"monotonous_banks", spansToJson(world.monotonous_banks)}, {"boxes", boxes}};
+                     {"monotonous_banks", spansToJson(world.monotonous_banks)},
+                     {"bare_banks", spansToJson(world.bare_banks)}, {"boxes", boxes}};
   io::writeFileAtomically(path, root.dump() + "\n");
 }
 
@@ -101,6 +102,7 @@ World readWorldJson(const std::filesystem::path& path, std::vector<std::string>*
     world.bridges = spansFromJson(root.at("bridges"), where + ": bridges");
     world.expressways = spansFromJson(root.at("expressways"), where + ": expressways");
     world.monotonous_banks = spansFromJson(root.at("monotonous_banks"), where + ": monotonous_banks");
+    if (root.contains("bare_banks")) world.bare_banks = spansFromJson(root.at("bare_banks"), where + ": bare_banks");
   } catch (const json::exception& e) {
     throw InputError(where + ": " + e.what());
   }

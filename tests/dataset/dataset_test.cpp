@@ -236,5 +236,31 @@ TEST_F(dataset_pass_folder, MissingFilesAreNamed) {
   }
 }
 
+// A LiDAR kept as its capture: the manifest keeps its file, calibration and ports; the frame index must give
+// offsets ("@<bytes>"), and a missing capture or a frame that is no offset is named. (Decoding the sweeps:
+// tests/sim's pass generator test, a whole simulated capture against its PCD sweeps.)
+TEST_F(dataset_pass_folder, ACaptureLidarIsCheckedOnOpen) {
+  const fs::path dir = makePass();
+  PassManifest m = readManifest(dir / "manifest.json");
+  m.lidars[0].capture = "lidar/vlp32c/capture.pcap";
+  m.lidars[0].data_port = 2370;
+  m.lidars[0].position_port = 8310;
+  writeManifest(dir / "manifest.json", m);
+  const PassManifest read = readManifest(dir / "manifest.json");
+  EXPECT_EQ(read.lidars[0].capture, "lidar/vlp32c/capture.pcap");
+  EXPECT_EQ(read.lidars[0].calibration, "");
+  EXPECT_EQ(read.lidars[0].data_port, 2370);
+  EXPECT_EQ(read.lidars[0].position_port, 8310);
+  EXPECT_CONTAINS(errorOf([&] { PassDataset::open(dir); }), "capture.pcap");
+  std::ofstream(dir / "lidar/vlp32c/capture.pcap") << "not a capture";
+  EXPECT_CONTAINS(errorOf([&] { PassDataset::open(dir); }), "capture.pcap");  // libpcap refuses it, named
+  m.lidars[0].capture.clear();
+  writeManifest(dir / "manifest.json", m);
+  writeFrameIndex(dir / "lidar/vlp32c/frames.csv", {{0, 100.0, "@24", 1}, {1, 100.1, "@x9", 1}});
+  EXPECT_EQ(captureOffset({0, 100.0, "@24", 1}, "here"), 24u);
+  EXPECT_CONTAINS(errorOf([&] { captureOffset({1, 100.1, "@x9", 1}, "here"); }), "@x9");
+  EXPECT_CONTAINS(errorOf([&] { captureOffset({1, 100.1, "000001.pcd", 1}, "here"); }), "000001.pcd");
+}
+
 }  // namespace
 }  // namespace rivermap::dataset

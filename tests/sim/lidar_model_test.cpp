@@ -118,7 +118,7 @@ TEST_F(sim_lidar_model, RangeErrorHasConfiguredNoiseAndPointsLieOnTheWalls) {
   size_t n = 0, end_wall = 0, unexplained = 0;
   for (double stamp : {1001.0, 1006.0, 1012.0}) {
     const ScanCounts counts = model.scan(boat_, stamp, 5 + static_cast<std::uint64_t>(stamp), cloud);
-    EXPECT_EQ(counts.rays, 32u * 1800u);
+    EXPECT_EQ(counts.rays, 32u * model.stepsPerSweep());
     EXPECT_EQ(counts.returns, cloud.size());
     EXPECT_EQ(counts.spikes + counts.dropped + counts.water_returns + counts.mixed_pixels, 0u);
     for (const auto& c : check(config, stamp, cloud)) {
@@ -280,7 +280,11 @@ TEST_F(sim_lidar_model, NoPointBeyondMaxRange) {
   size_t far = 0;
   for (const auto& c : check(config, 1002.0, cloud)) {
     EXPECT_LE(c.range, config.max_range_m + 1e-4);
-    ASSERT_TRUE(c.expected);
+    if (!c.expected) {  // only a ray grazing the top edge or the water line may go either way
+      const double z = c.origin.z() + c.range * c.direction.z();
+      EXPECT_LT(std::min(std::abs(z - kTop_m), std::abs(z)), 0.05);
+      continue;
+    }
     EXPECT_LT(*c.expected, config.max_range_m + 6 * config.range_noise_m);
     far += c.range > 45.0 ? 1 : 0;
   }
@@ -309,7 +313,7 @@ TEST_F(sim_lidar_model, WaterReturnsOnlyNearTheBoatAndOnTheWater) {
   config.water_return_max_range_m = 5.0;
   const LidarModel model(config, open, 0.0);
   model.scan(boat_, 1005.0, 3, cloud);
-  EXPECT_EQ(cloud.size(), 1800u);
+  EXPECT_EQ(cloud.size(), model.stepsPerSweep());
   for (const auto& p : cloud) EXPECT_EQ(p.ring, 0);
 }
 
@@ -322,7 +326,12 @@ TEST_F(sim_lidar_model, EmptyWorldGivesAnEmptyCloud) {
   EXPECT_TRUE(cloud.empty());
   EXPECT_EQ(counts.returns, 0u);
   EXPECT_EQ(counts.rays, model.raysPerSweep());
-  EXPECT_EQ(model.raysPerSweep(), 32u * 1800u);
+  // The sensor's own firing: a sequence every 55.296 us, 1808 of them in a turn at 10 Hz.
+  EXPECT_EQ(model.stepsPerSweep(), 1808u);
+  EXPECT_EQ(model.raysPerSweep(), 32u * 1808u);
+  LidarConfig stepped = cleanConfig();
+  stepped.azimuth_step_deg = 0.2;  // an explicit step is honoured
+  EXPECT_EQ(LidarModel(stepped, open, 0.0).stepsPerSweep(), 1800u);
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "shared/dataset/pass_dataset.hpp"
 #include "shared/io/tum_trajectory.hpp"
 #include "shared/nmea/nmea_log.hpp"
@@ -36,6 +39,11 @@ class sim_pass_generator : public ::testing::Test {
     options.max_duration_s = 3.0;
     options.threads = 2;
     summary_ = new PassSummary(generatePass(*scenario_, *world_, 0, root_, options));
+    // The same pass on the wire: each LiDAR as its capture, in a folder of its own.
+    fs::create_directories(root_ / "capture");
+    writeWorldJson(root_ / "capture" / "world.json", *world_, {"survey", "navigation"});
+    options.lidar_format = LidarFormat::kCapture;
+    generatePass(*scenario_, *world_, 0, root_ / "capture", options);
   }
   static void TearDownTestSuite() {
     fs::remove_all(root_);
@@ -94,6 +102,49 @@ TEST_F(sim_pass_generator, FramesMatchTheirIndexAndTheSensor) {
     const Trajectory gt = d.lidarGroundTruth(name);
     ASSERT_EQ(gt.size(), frames.size());
     for (size_t i = 0; i < gt.size(); ++i) EXPECT_NEAR(gt[i].stamp_s, frames[i].stamp_s, 1e-6);
+  }
+}
+
+// The capture decodes (shared/velodyne, through the dataset reader) to the sweeps the PCD pass holds: the same
+// returns, within the packets' distance unit (2 mm VLP-16, 4 mm VLP-32C) and the 0.01 deg azimuths.
+TEST_F(sim_pass_generator, ACaptureDecodesToTheSameSweeps) {
+  const dataset::PassDataset pcd = dataset::PassDataset::open(pass());
+  const dataset::PassDataset capture = dataset::PassDataset::open(root_ / "capture" / "survey");
+  for (const std::string name : {"vlp32c", "vlp16"}) {
+    ASSERT_TRUE(capture.isCapture(name));
+    const auto& entry = capture.manifest().lidar(name);
+    EXPECT_EQ(entry.data_port, name == "vlp32c" ? 2368 : 2370);
+    const std::uintmax_t pcd_bytes = [&] {
+      std::uintmax_t n = 0;
+      for (const auto& e : fs::directory_iterator(pass() / pcd.manifest().lidar(name).frames_dir)) n += e.file_size();
+      return n;
+    }();
+    EXPECT_LT(fs::file_size(root_ / "capture" / "survey" / entry.capture), pcd_bytes / 2) << name;  // 0.21, 0.37
+    ASSERT_EQ(capture.frames(name).size(), pcd.frames(name).size());
+    io::LidarCloud a, b;
+    double worst_m = 0.0, sum_m = 0.0;
+    std::size_t compared = 0;
+    for (std::size_t i = 0; i < pcd.frames(name).size(); ++i) {  // every sweep, the first and the last included
+      pcd.loadFrame(name, i, a);
+      capture.loadFrame(name, i, b);
+      ASSERT_EQ(a.size(), b.size()) << name << " frame " << i;
+      // Both keep the firing order, but two VLP-32C lasers fire at once: pair by ring, then time (packet stamps
+      // are whole microseconds).
+      auto order = [](const io::LidarPoint& p, const io::LidarPoint& q) { return std::pair{p.ring, p.t} < std::pair{q.ring, q.t}; };
+      std::sort(a.begin(), a.end(), order);
+      std::sort(b.begin(), b.end(), order);
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        ASSERT_EQ(a[k].ring, b[k].ring) << name << " frame " << i << " point " << k;
+        ASSERT_NEAR(a[k].t, b[k].t, 3e-6) << name << " frame " << i << " point " << k;
+        const double d = Eigen::Vector3d(a[k].x - b[k].x, a[k].y - b[k].y, a[k].z - b[k].z).norm();
+        worst_m = std::max(worst_m, d);
+        sum_m += d;
+        ++compared;
+      }
+    }
+    std::printf("%s: %zu points, mean %.4f m, worst %.4f m apart\n", name.c_str(), compared, sum_m / compared, worst_m);
+    EXPECT_LT(sum_m / static_cast<double>(compared), 0.003) << name;
+    EXPECT_LT(worst_m, 0.03) << name;  // 0.01 deg at 150 m, and the distance unit
   }
 }
 

@@ -59,6 +59,11 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "cut every pass after this many seconds (0: whole pass)")->check(CLI::NonNegativeNumber);
   app.add_option("--seed", seed, "override the scenario's seed")->check(CLI::NonNegativeNumber);
   app.add_flag("--no-lidar", no_lidar, "skip the LiDAR sweeps (GNSS, ground truth and labels only)");
+  std::string lidar_format = "pcd";
+  app.add_option("--lidar-format", lidar_format,
+                 "pcd: one PCD file per sweep; capture: each LiDAR's packets as its pcap capture (what the sensor sends,\n"
+                 "with position packets and PPS; about a fifth of the disk), decoded by every tool that reads the pass")
+      ->capture_default_str()->check(CLI::IsMember({"pcd", "capture"}));
   app.add_flag("--describe", describe, "print the world (reaches, bridges, expressway, monotonous banks) and exit");
   CLI11_PARSE(app, argc, argv);
 
@@ -77,6 +82,7 @@ int main(int argc, char** argv) {
     rivermap::sim::GenerateOptions options;
     options.threads = threads;
     options.write_lidar = !no_lidar;
+    options.lidar_format = lidar_format == "capture" ? rivermap::sim::LidarFormat::kCapture : rivermap::sim::LidarFormat::kPcd;
     options.max_duration_s = duration_s;
     // On a terminal the progress line is redrawn in place; in a log, one line per 10 % and per stage.
     const bool terminal = ::isatty(STDERR_FILENO) != 0;

@@ -44,7 +44,8 @@ void motionFromSpeed(const positioning::GnssObservation& epoch, double period_s,
 
 std::optional<OdometryStart> findOdometryStart(const std::vector<double>& sweep_stamps_s, std::size_t first_frame,
                                                const std::vector<positioning::GnssObservation>& gnss,
-                                               const positioning::Extrinsics& extrinsics, bool allow_local_frame) {
+                                               const positioning::Extrinsics& extrinsics, bool allow_local_frame,
+                                               const positioning::SeedSettings& seed) {
   const double not_before_s = first_frame == 0                     ? -1e300
                               : first_frame < sweep_stamps_s.size() ? sweep_stamps_s[first_frame]
                                                                     : 1e300;
@@ -64,8 +65,8 @@ std::optional<OdometryStart> findOdometryStart(const std::vector<double>& sweep_
   const double period_s = start.first_frame + 1 < sweep_stamps_s.size() ? sweep_stamps_s[start.first_frame + 1] - here_s : 0.1;
   const Eigen::Matrix3d& R = start.T_map_lidar.linear();
   if (!start.local_frame) {
-    const auto here = positioning::lidarPositionFromFix(gnss, here_s, R, extrinsics);
-    const auto next = positioning::lidarPositionFromFix(gnss, here_s + period_s, R, extrinsics);
+    const auto here = positioning::lidarPositionFromFix(gnss, here_s, R, extrinsics, seed);
+    const auto next = positioning::lidarPositionFromFix(gnss, here_s + period_s, R, extrinsics, seed);
     if (here) start.T_map_lidar.translation() = *here;
     if (here && next) {
       start.motion_per_sweep.translation() = R.transpose() * (*next - *here);

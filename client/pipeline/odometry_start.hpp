@@ -10,6 +10,7 @@
 
 #include "client/odometry/lidar_odometry.hpp"
 #include "client/positioning/gnss_observation.hpp"
+#include "client/positioning/gnss_seed.hpp"
 #include "client/positioning/pose_track.hpp"
 
 namespace rivermap::pipeline {
@@ -25,8 +26,10 @@ struct OdometryStart {
 
 /// `sweep_stamps_s`: the LiDAR's sweep stamps; the start is the first FIX baseline at or after
 /// `first_frame`'s stamp. nullopt when there is no FIX baseline and `allow_local_frame` is false.
+/// `seed`: how FIX positions are taken at the sweeps (on board: from the epochs received so far).
 std::optional<OdometryStart> findOdometryStart(const std::vector<double>& sweep_stamps_s, std::size_t first_frame,
                                                const std::vector<positioning::GnssObservation>& gnss,
-                                               const positioning::Extrinsics& extrinsics, bool allow_local_frame);
+                                               const positioning::Extrinsics& extrinsics, bool allow_local_frame,
+                                               const positioning::SeedSettings& seed = {});
 
 }  // namespace rivermap::pipeline

@@ -1,5 +1,7 @@
 #include "client/pipeline/online_localizer.hpp"
 
+#include <algorithm>
+
 #include "client/pipeline/odometry_start.hpp"
 #include "client/positioning/gnss_seed.hpp"
 #include "shared/core/input_error.hpp"
@@ -9,47 +11,66 @@ namespace rivermap::pipeline {
 
 namespace {
 
-odometry::OdometryConfig odometryConfigFor(const dataset::PassDataset& pass, const OnlineLocalizerConfig& config) {
-  const auto& manifest = pass.manifest();
-  const auto& lidar = manifest.lidar(config.pass.lidar);
+constexpr double kMaxExtrapolation_s = 0.25;  ///< a FIX position this far past the newest epoch (5 Hz: one gap)
+
+odometry::OdometryConfig odometryConfigFor(const BoatSetup& setup, const OnlineLocalizerConfig& config) {
   odometry::OdometryConfig odometry = config.pass.odometry;
-  odometry.sweep_duration_s = 1.0 / lidar.rate_hz;
+  odometry.sweep_duration_s = 1.0 / setup.lidar_rate_hz;
   odometry.icp.level_prior = config.pass.level_prior;
-  odometry::levelOnWater(odometry, manifest.water_level_m, lidar.T_body_sensor.translation().z());
+  odometry::levelOnWater(odometry, setup.water_level_m, setup.extrinsics.T_body_lidar.translation().z());
   return odometry;
+}
+
+OnlineLocalizerConfig causal(OnlineLocalizerConfig config) {
+  config.pass.seed.max_extrapolation_s = std::max(config.pass.seed.max_extrapolation_s, kMaxExtrapolation_s);
+  return config;
 }
 
 }  // namespace
 
-OnlineLocalizer::OnlineLocalizer(const dataset::PassDataset& pass, const OnlineLocalizerConfig& config)
-    : config_(config), odometry_(odometryConfigFor(pass, config)), corrector_(config.correction),
-      reanchoring_(config.pass.reanchor), fix_gate_(config.pass.fix_gate) {
+BoatSetup boatSetupOf(const dataset::PassDataset& pass, const std::string& lidar) {
   const auto& manifest = pass.manifest();
-  const auto& frames = pass.frames(config.pass.lidar);
-  extrinsics_ = {manifest.gnss.T_body_antenna, manifest.lidar(config.pass.lidar).T_body_sensor};
-  gnss_ = positioning::toObservations(nmea::readNmeaLog(pass.resolve(manifest.gnss.log)),
-                                      geo::MapProjection(manifest.projection));
-  // A boat starting mid-pass (the fleet splits passes) starts at the first FIX baseline from its first sweep.
-  std::vector<double> stamps;
-  stamps.reserve(frames.size());
-  for (const auto& f : frames) stamps.push_back(f.stamp_s);
-  const auto start = findOdometryStart(stamps, config.pass.first_frame, gnss_, extrinsics_, false);
-  if (!start)
-    throw InputError(pass.folder().string() + ": no RTK FIX baseline to start from in the GNSS log after sweep " +
-                     std::to_string(config.pass.first_frame) + " (the boat needs one to place itself in the map)");
-  first_frame_ = start->first_frame;
-  // The odom frame starts as the map frame; corrections and GNSS after a gap move it.
-  odometry_.reset(start->T_map_lidar, start->motion_per_sweep, start->motion_sigma);
-  if (first_frame_ < frames.size()) reanchoring_.start(frames[first_frame_].stamp_s, start->T_map_lidar.translation());
+  BoatSetup setup;
+  setup.extrinsics = {manifest.gnss.T_body_antenna, manifest.lidar(lidar).T_body_sensor};
+  setup.lidar_rate_hz = manifest.lidar(lidar).rate_hz;
+  setup.water_level_m = manifest.water_level_m;
+  return setup;
 }
 
-OnlineStep OnlineLocalizer::step(const io::LidarCloud& cloud, double stamp_s) {
+OnlineLocalizer::OnlineLocalizer(const BoatSetup& setup, const OnlineLocalizerConfig& config)
+    : config_(causal(config)), setup_(setup), odometry_(odometryConfigFor(setup, config)), corrector_(config.correction),
+      reanchoring_(config.pass.reanchor), fix_gate_(config.pass.fix_gate) {}
+
+void OnlineLocalizer::addGnss(const positioning::GnssObservation& observation) {
+  if (!gnss_.empty() && observation.stamp_s <= gnss_.back().stamp_s) return;  // a repeat or out of order: the older stands
+  gnss_.push_back(observation);
+  // Forget old epochs now and then (a sweep looks back a fraction of a second, a start ten seconds).
+  if (gnss_.size() % 256 == 0) {
+    const double keep_from_s = observation.stamp_s - config_.gnss_history_s;
+    gnss_.erase(gnss_.begin(), std::find_if(gnss_.begin(), gnss_.end(),
+                                            [&](const auto& o) { return o.stamp_s >= keep_from_s; }));
+  }
+}
+
+bool OnlineLocalizer::tryStart(double stamp_s) {
+  const double period_s = 1.0 / setup_.lidar_rate_hz;
+  const auto start = findOdometryStart({stamp_s, stamp_s + period_s}, 0, gnss_, setup_.extrinsics, false, config_.pass.seed);
+  if (!start || start->first_frame != 0) return false;  // no heading yet, or its epoch is after this sweep
+  // The odom frame starts as the map frame; corrections and GNSS after a gap move it.
+  odometry_.reset(start->T_map_lidar, start->motion_per_sweep, start->motion_sigma);
+  reanchoring_.start(stamp_s, start->T_map_lidar.translation());
+  started_ = true;
+  return true;
+}
+
+std::optional<OnlineStep> OnlineLocalizer::step(const io::LidarCloud& cloud, double stamp_s) {
+  if (!started_ && !tryStart(stamp_s)) return std::nullopt;
   OnlineStep out;
   out.stamp_s = stamp_s;
   Eigen::Isometry3d decided = Eigen::Isometry3d::Identity();  // odom frame
   FrameLog log;
-  const auto reanchored = gnssSlamSweep(odometry_, reanchoring_, fix_gate_, gnss_, extrinsics_, config_.pass, cloud, stamp_s,
-                                        previous_odom_, corrector_.T_map_odom(), log, decided);
+  const auto reanchored = gnssSlamSweep(odometry_, reanchoring_, fix_gate_, gnss_, setup_.extrinsics, config_.pass, cloud,
+                                        stamp_s, previous_odom_, corrector_.T_map_odom(), log, decided);
   out.seeded_by_gnss = log.seeded_by_gnss;
   out.float_guarded = log.float_guarded;
   out.fix_refused = log.fix_refused;
@@ -65,6 +86,24 @@ OnlineStep OnlineLocalizer::step(const io::LidarCloud& cloud, double stamp_s) {
   previous_odom_ = decided;
   last_outdoor_ = out.seeded_by_gnss;
   return out;
+}
+
+void replayPass(const dataset::PassDataset& pass, const std::string& lidar, OnlineLocalizer& localizer,
+                std::size_t first_frame, std::size_t max_frames,
+                const std::function<void(std::size_t, const OnlineStep&)>& on_step) {
+  const auto& manifest = pass.manifest();
+  const auto gnss = positioning::toObservations(nmea::readNmeaLog(pass.resolve(manifest.gnss.log)),
+                                                geo::MapProjection(manifest.projection));
+  const auto& frames = pass.frames(lidar);
+  const double sweep_s = 1.0 / manifest.lidar(lidar).rate_hz;
+  const std::size_t end = max_frames ? std::min(frames.size(), first_frame + max_frames) : frames.size();
+  std::size_t next = 0;
+  io::LidarCloud cloud;  // reused: no per-sweep allocation once grown
+  for (std::size_t i = first_frame; i < end; ++i) {
+    for (; next < gnss.size() && gnss[next].stamp_s <= frames[i].stamp_s + sweep_s; ++next) localizer.addGnss(gnss[next]);
+    pass.loadFrame(lidar, i, cloud);
+    if (const auto step = localizer.step(cloud, frames[i].stamp_s)) on_step(i, *step);
+  }
 }
 
 }  // namespace rivermap::pipeline

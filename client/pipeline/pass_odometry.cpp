@@ -39,7 +39,7 @@ std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry
   std::optional<Eigen::Vector3d> fix_map;  // the LiDAR position from FIX
   if (config.mode == Mode::kGnssSlam && previous_odom)
     // Orientation from the last estimate (heading changes little in 0.1 s), position from the antenna.
-    fix_map = positioning::lidarPositionFromFix(gnss, stamp_s, (T_map_odom * *previous_odom).linear(), extrinsics);
+    fix_map = positioning::lidarPositionFromFix(gnss, stamp_s, (T_map_odom * *previous_odom).linear(), extrinsics, config.seed);
   log.stamp_s = stamp_s;
   if (fix_map) {
     const Eigen::Vector3d predicted_map = T_map_odom * odometry.predict(stamp_s).translation();
@@ -67,7 +67,7 @@ std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry
     decided_odom.translation() += config.gnss_blend * (prior->translation() - decided_odom.translation());
   if (!fix_map && config.mode == Mode::kGnssSlam && previous_odom && config.float_guard_m > 0.0) {
     const Eigen::Isometry3d matched_map = T_map_odom * decided_odom;
-    const auto floating = positioning::lidarPositionFromFloat(gnss, stamp_s, matched_map.linear(), extrinsics);
+    const auto floating = positioning::lidarPositionFromFloat(gnss, stamp_s, matched_map.linear(), extrinsics, config.seed);
     const double since_fix_m = (decided_odom.translation() - reanchoring.lastFixOdomPosition()).head<2>().norm();
     const double guard_m = std::max({config.float_guard_m, config.float_guard_sigmas * (floating ? floating->sigma_horizontal_m : 0.0),
                                      config.float_guard_drift * since_fix_m});

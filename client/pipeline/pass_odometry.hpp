@@ -11,6 +11,7 @@
 #include "client/positioning/fix_gate.hpp"
 #include "client/positioning/gnss_observation.hpp"
 #include "client/positioning/gnss_reanchoring.hpp"
+#include "client/positioning/gnss_seed.hpp"
 #include "client/positioning/pose_track.hpp"
 #include "shared/core/trajectory.hpp"
 #include "shared/dataset/pass_dataset.hpp"
@@ -39,6 +40,9 @@ struct PassOdometryConfig {
   positioning::ReanchorSettings reanchor;
   /// GNSS/SLAM: a FIX that jumps against the motion model is refused until it is back (a wrong fix).
   positioning::FixGateSettings fix_gate;
+  /// How a sweep takes its FIX and FLOAT positions: between the epochs around it (offline, the whole log is
+  /// there), or on board from the epochs received so far (OnlineLocalizer sets max_extrapolation_s).
+  positioning::SeedSettings seed;
   std::size_t first_frame = 0, max_frames = 0;  ///< 0: to the end
   /// Conventional mode only: leave the GNSS log out altogether (a local frame at the first sweep, the motion
   /// found by the scans), as for a capture without a receiver.

@@ -8,11 +8,15 @@ namespace rivermap::positioning {
 
 namespace {
 
-/// The two epochs bracketing `stamp_s` within max_epoch_gap_s, or nullptr.
+/// The two epochs bracketing `stamp_s` within max_epoch_gap_s, or nullptr; past the newest epoch, the last two
+/// when they end within max_extrapolation_s of the stamp.
 std::pair<const GnssObservation*, const GnssObservation*> bracketing(const std::vector<GnssObservation>& observations,
                                                                      double stamp_s, const SeedSettings& settings) {
-  const auto after = std::lower_bound(observations.begin(), observations.end(), stamp_s,
-                                      [](const GnssObservation& o, double t) { return o.stamp_s < t; });
+  auto after = std::lower_bound(observations.begin(), observations.end(), stamp_s,
+                                [](const GnssObservation& o, double t) { return o.stamp_s < t; });
+  if (after == observations.end() && observations.size() >= 2 &&
+      stamp_s - observations.back().stamp_s <= settings.max_extrapolation_s)
+    after = std::prev(observations.end());
   if (after == observations.end() || after == observations.begin()) return {nullptr, nullptr};
   const GnssObservation& a = *std::prev(after);
   const GnssObservation& b = *after;

@@ -13,10 +13,14 @@ namespace rivermap::positioning {
 
 struct SeedSettings {
   double max_epoch_gap_s = 0.25;  ///< both bracketing FIX epochs within this of each other (5 Hz: 0.2 s)
+  /// Past the newest epoch (a boat uses only what has arrived): extrapolated at the last two epochs' velocity
+  /// up to this long after the newest [s]; 0: never. A boat's 0.5 m/s^2 makes that 1 cm at 0.2 s.
+  double max_extrapolation_s = 0.0;
 };
 
 /// LiDAR position in the map at `stamp_s`, with the LiDAR's orientation `R_map_lidar` for the lever arm;
-/// nullopt unless two FIX epochs bracket the stamp. `observations` must be sorted by time.
+/// nullopt unless two FIX epochs bracket the stamp (or, with max_extrapolation_s, the last two precede it
+/// closely enough). `observations` must be sorted by time.
 std::optional<Eigen::Vector3d> lidarPositionFromFix(const std::vector<GnssObservation>& observations, double stamp_s,
                                                     const Eigen::Matrix3d& R_map_lidar, const Extrinsics& extrinsics,
                                                     const SeedSettings& settings = {});

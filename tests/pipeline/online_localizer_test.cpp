@@ -1,9 +1,13 @@
-// The online localizer over the first 20 s of the tiny survey: without corrections it is the offline
-// GNSS/SLAM pipeline sweep for sweep; a correction for an old scan moves every later pose by the same
-// rigid offset; a far-off correction is refused and changes nothing.
+// The online localizer over the first 20 s of the tiny survey, fed the GNSS log as a boat receives it: without
+// corrections it follows the offline GNSS/SLAM pipeline within centimetres (the offline one interpolates
+// towards epochs after a sweep, the boat extrapolates from the last two it has); a correction for an old scan
+// moves every later pose by the same rigid offset; a far-off correction is refused and changes nothing.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "client/pipeline/online_localizer.hpp"
@@ -39,41 +43,73 @@ OnlineLocalizerConfig config() {
 std::vector<OnlineStep> runOnline(OnlineLocalizer& localizer, const dataset::PassDataset& pass, std::size_t count,
                                   const std::function<void(std::size_t, OnlineLocalizer&)>& between = {}) {
   std::vector<OnlineStep> steps;
-  io::LidarCloud cloud;
-  const auto& frames = pass.frames("vlp32c");
-  for (std::size_t i = localizer.firstFrame(); i < frames.size() && steps.size() < count; ++i) {
-    pass.loadFrame("vlp32c", i, cloud);
-    steps.push_back(localizer.step(cloud, frames[i].stamp_s));
+  replayPass(pass, "vlp32c", localizer, 0, 0, [&](std::size_t, const OnlineStep& step) {
+    if (steps.size() >= count) return;
+    steps.push_back(step);
     if (between) between(steps.size(), localizer);
-  }
+  });
   return steps;
 }
 
-TEST(pipeline_online_localizer, WithoutCorrectionsItIsTheOfflineGnssSlamSweepForSweep) {
+OnlineLocalizer localizerFor(const dataset::PassDataset& pass, const OnlineLocalizerConfig& c) {
+  return OnlineLocalizer(boatSetupOf(pass, "vlp32c"), c);
+}
+
+TEST(pipeline_online_localizer, WithoutCorrectionsItFollowsTheOfflineGnssSlamOnWhatHasArrived) {
   const auto& pass = ShortSurvey::get().pass;
   PassOdometryConfig offline = config().pass;
   const PassOdometryResult reference = runPassOdometry(pass, offline);
-  OnlineLocalizer localizer(pass, config());
+  OnlineLocalizer localizer = localizerFor(pass, config());
   const auto steps = runOnline(localizer, pass, reference.trajectory.size());
   ASSERT_EQ(steps.size(), reference.trajectory.size());
   ASSERT_GT(steps.size(), 150u);
-  double worst = 0.0;
+  double worst = 0.0, sum = 0.0;
   for (std::size_t i = 0; i < steps.size(); ++i) {
-    EXPECT_DOUBLE_EQ(steps[i].stamp_s, reference.trajectory[i].stamp_s);
-    worst = std::max(worst, (steps[i].T_map_lidar.translation() - reference.trajectory[i].T_map_frame.translation()).norm());
+    EXPECT_DOUBLE_EQ(steps[i].stamp_s, reference.trajectory[i].stamp_s);  // the same start, sweep for sweep
+    const double d = (steps[i].T_map_lidar.translation() - reference.trajectory[i].T_map_frame.translation()).norm();
+    worst = std::max(worst, d);
+    sum += d;
   }
-  EXPECT_LT(worst, 1e-9);
+  // Against the truth, the boat's causal estimate is no worse than the offline one that saw the epochs ahead.
+  const Trajectory truth = pass.lidarGroundTruth("vlp32c");
+  const auto rms = [&](const auto& poseOf) {
+    double s2 = 0.0;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const auto at = std::lower_bound(truth.begin(), truth.end(), steps[i].stamp_s - 1e-6,
+                                       [](const StampedPose& p, double t) { return p.stamp_s < t; });
+      const Eigen::Vector3d d = poseOf(i).translation() - at->T_map_frame.translation();
+      s2 += d.head<2>().squaredNorm();
+    }
+    return std::sqrt(s2 / static_cast<double>(steps.size()));
+  };
+  const double causal_m = rms([&](std::size_t i) { return steps[i].T_map_lidar; });
+  const double offline_m = rms([&](std::size_t i) { return reference.trajectory[i].T_map_frame; });
+  std::printf("[ online ] causal against offline: mean %.4f m, worst %.4f m over %zu sweeps; against the truth %.4f m "
+              "(offline %.4f m)\n", sum / steps.size(), worst, steps.size(), causal_m, offline_m);
+  EXPECT_LT(sum / static_cast<double>(steps.size()), 0.025);  // measured 0.0185 m
+  EXPECT_LT(worst, 0.07);                                     // measured 0.055 m
+  EXPECT_LT(causal_m, offline_m + 0.01);
+}
+
+// Before the first FIX baseline the boat places nothing; with no GNSS at all it never starts.
+TEST(pipeline_online_localizer, NothingIsPlacedBeforeAFixBaseline) {
+  const auto& pass = ShortSurvey::get().pass;
+  OnlineLocalizer localizer = localizerFor(pass, config());
+  io::LidarCloud cloud;
+  pass.loadFrame("vlp32c", 0, cloud);
+  for (int i = 0; i < 5; ++i) EXPECT_FALSE(localizer.step(cloud, pass.frames("vlp32c")[0].stamp_s + 0.1 * i).has_value());
+  EXPECT_FALSE(localizer.started());
 }
 
 TEST(pipeline_online_localizer, AnOldCorrectionShiftsTheLaterPosesAndAFarOneIsRefused) {
   const auto& pass = ShortSurvey::get().pass;
-  OnlineLocalizer plain(pass, config());
+  OnlineLocalizer plain = localizerFor(pass, config());
   const auto reference = runOnline(plain, pass, 120);
 
   // After sweep 100 the server answers for sweep 90: "you were 0.3 m further left".
   OnlineLocalizerConfig wide = config();
   wide.correction.gate_chi2 = 1e9;  // this test is about delay compensation, not the gate
-  OnlineLocalizer corrected(pass, wide);
+  OnlineLocalizer corrected = localizerFor(pass, wide);
   Eigen::Isometry3d shifted = reference[89].T_map_lidar;
   shifted.translation().y() += 0.3;
   const auto steps = runOnline(corrected, pass, 120, [&](std::size_t done, OnlineLocalizer& l) {
@@ -88,7 +124,7 @@ TEST(pipeline_online_localizer, AnOldCorrectionShiftsTheLaterPosesAndAFarOneIsRe
   EXPECT_NEAR(steps[100].T_map_lidar.translation().y() - reference[100].T_map_lidar.translation().y(), expected, 0.02);
 
   // With the default gate a 5 m jump right after a FIX is refused and changes nothing.
-  OnlineLocalizer gated(pass, config());
+  OnlineLocalizer gated = localizerFor(pass, config());
   Eigen::Isometry3d far = reference[89].T_map_lidar;
   far.translation().x() += 5.0;
   const auto unchanged = runOnline(gated, pass, 120, [&](std::size_t done, OnlineLocalizer& l) {

@@ -78,14 +78,10 @@ TEST(pipeline_starts, LeavingThePontoonInRtkFixNoFixIsRefused) {
   const Errors matched = horizontalErrors(result.trajectory, pass, "vlp32c");
   OnlineLocalizerConfig online_config;
   online_config.pass = productConfig();
-  OnlineLocalizer online(pass, online_config);
+  OnlineLocalizer online(boatSetupOf(pass, "vlp32c"), online_config);
   Trajectory boat;
-  io::LidarCloud cloud;
-  const auto& frames = pass.frames("vlp32c");
-  for (std::size_t i = online.firstFrame(); i < frames.size(); ++i) {
-    pass.loadFrame("vlp32c", i, cloud);
-    boat.push_back({frames[i].stamp_s, online.step(cloud, frames[i].stamp_s).T_map_lidar});
-  }
+  replayPass(pass, "vlp32c", online, 0, 0,
+             [&](std::size_t, const OnlineStep& step) { boat.push_back({step.stamp_s, step.T_map_lidar}); });
   const Errors on_board = horizontalErrors(boat, pass, "vlp32c");
   std::printf("[ starts ] pontoon, VLP-32C: as matched worst %.3f m, RMS %.3f m; on board worst %.3f m, RMS %.3f m\n",
               matched.worst_m, matched.rms_m, on_board.worst_m, on_board.rms_m);

@@ -46,5 +46,26 @@ TEST(positioning_gnss_seed, FixPairsSeedFloatPairsBoundAndGapsGiveNothing) {
   EXPECT_FALSE(lidarPositionFromFloat(obs, 2.5, facing_y, extrinsics).has_value());  // after it
 }
 
+// On board only the epochs received so far are there: past the newest, the last two give the position at
+// their velocity, up to max_extrapolation_s; never farther, never across a gap or from a FIX and a FLOAT.
+TEST(positioning_gnss_seed, PastTheNewestEpochTheLastTwoExtrapolate) {
+  const std::vector<GnssObservation> obs = {epoch(0.0, 0.0, SolutionKind::kRtkFixed, 0.02),
+                                            epoch(0.2, 0.5, SolutionKind::kRtkFixed, 0.02)};
+  const Extrinsics extrinsics;
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  EXPECT_FALSE(lidarPositionFromFix(obs, 0.3, I, extrinsics).has_value());  // offline: no epoch after it
+  SeedSettings on_board;
+  on_board.max_extrapolation_s = 0.25;
+  const auto ahead = lidarPositionFromFix(obs, 0.3, I, extrinsics, on_board);
+  ASSERT_TRUE(ahead.has_value());
+  EXPECT_NEAR(ahead->x(), 0.75, 1e-9);  // 2.5 m/s for 0.1 s more
+  EXPECT_NEAR(lidarPositionFromFix(obs, 0.1, I, extrinsics, on_board)->x(), 0.25, 1e-9);  // between: interpolated
+  EXPECT_FALSE(lidarPositionFromFix(obs, 0.5, I, extrinsics, on_board).has_value());       // 0.3 s past the newest
+  std::vector<GnssObservation> mixed = obs;
+  mixed.back().kind = SolutionKind::kRtkFloat;
+  EXPECT_FALSE(lidarPositionFromFix(mixed, 0.3, I, extrinsics, on_board).has_value());
+  EXPECT_TRUE(lidarPositionFromFloat(mixed, 0.3, I, extrinsics, on_board).has_value());
+}
+
 }  // namespace
 }  // namespace rivermap::positioning

@@ -106,7 +106,10 @@ int main(int argc, char** argv) {
   try {
     config.pass.first_frame = first;
     const auto pass = rivermap::dataset::PassDataset::open(pass_dir);
-    rivermap::pipeline::OnlineLocalizer localizer(pass, config);
+    rivermap::pipeline::OnlineLocalizer localizer(rivermap::pipeline::boatSetupOf(pass, config.pass.lidar), config);
+    const auto gnss = rivermap::positioning::toObservations(rivermap::nmea::readNmeaLog(pass.resolve(pass.manifest().gnss.log)),
+                                                            rivermap::geo::MapProjection(pass.manifest().projection));
+    std::size_t next_gnss = 0;
     rivermap::link::ShoreLinkConfig link_config;
     link_config.boat_id = boat_id;
     link_config.domain_id = static_cast<dds_domainid_t>(domain);
@@ -123,7 +126,7 @@ int main(int argc, char** argv) {
     }
 
     const auto& sweeps = pass.frames(config.pass.lidar);
-    const std::size_t begin = localizer.firstFrame();
+    const std::size_t begin = std::min(first, sweeps.size());
     const std::size_t end = frames ? std::min(sweeps.size(), begin + frames) : sweeps.size();
     rivermap::Trajectory trajectory;
     trajectory.reserve(end - begin);
@@ -153,8 +156,13 @@ int main(int argc, char** argv) {
         const double wait_s = due_s - steadySeconds();
         if (wait_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
       }
+      // The GNSS epochs the boat has received by the end of this sweep.
+      const double sweep_end_s = sweeps[i].stamp_s + 1.0 / pass.manifest().lidar(config.pass.lidar).rate_hz;
+      for (; next_gnss < gnss.size() && gnss[next_gnss].stamp_s <= sweep_end_s; ++next_gnss) localizer.addGnss(gnss[next_gnss]);
       pass.loadFrame(config.pass.lidar, i, cloud);
-      const auto step = localizer.step(cloud, sweeps[i].stamp_s);
+      const auto placed = localizer.step(cloud, sweeps[i].stamp_s);
+      if (!placed) continue;  // no FIX baseline yet
+      const auto& step = *placed;
       trajectory.push_back({step.stamp_s, step.T_map_lidar});
       {
         const Eigen::Isometry3d& T_map_odom = localizer.corrector().T_map_odom();
@@ -170,7 +178,7 @@ int main(int argc, char** argv) {
       }
       matching_ms += step.estimate.preprocess_ms + step.estimate.register_ms + step.estimate.map_ms;
 
-      if ((i - begin) % every == 0) {
+      if (trajectory.size() % every == 1 || every == 1) {  // from the first placed sweep on
         rivermap::dds::downsampleForUpload(localizer.lastDeskewed(), voxel_m, max_points, scan);
         std::size_t bytes = 0;
         if (!scan.empty() && link.upload(++request_id, step.stamp_s, step.T_map_lidar, localizer.covarianceAt(step.stamp_s),
@@ -245,7 +253,7 @@ int main(int argc, char** argv) {
         link.publishStatus(status);
         next_status_s = now_s + 1.0;
       }
-      if (!quiet && (i - begin) % 500 == 0)
+      if (!quiet && trajectory.size() % 500 == 1)
         std::fprintf(stderr, "rivermap-client %s: sweep %zu / %zu, %zu uploads, %zu corrections applied\n", boat_id.c_str(),
                      i - begin, end - begin, sent, applied);
     }

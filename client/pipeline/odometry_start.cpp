@@ -45,13 +45,14 @@ void motionFromSpeed(const positioning::GnssObservation& epoch, double period_s,
 std::optional<OdometryStart> findOdometryStart(const std::vector<double>& sweep_stamps_s, std::size_t first_frame,
                                                const std::vector<positioning::GnssObservation>& gnss,
                                                const positioning::Extrinsics& extrinsics, bool allow_local_frame,
-                                               const positioning::SeedSettings& seed) {
-  const double not_before_s = first_frame == 0                     ? -1e300
+                                               const positioning::SeedSettings& seed, std::optional<double> not_before) {
+  const double not_before_s = not_before                           ? *not_before
+                              : first_frame == 0                     ? -1e300
                               : first_frame < sweep_stamps_s.size() ? sweep_stamps_s[first_frame]
                                                                     : 1e300;
   OdometryStart start;
   double start_stamp_s = 0.0;
-  const auto from_fix = positioning::startPoseFromFix(gnss, extrinsics, &start_stamp_s, not_before_s);
+  const auto from_fix = positioning::startPoseFromFix(gnss, extrinsics, &start_stamp_s, not_before_s, not_before.has_value());
   if (!from_fix && !allow_local_frame) return std::nullopt;
   start.first_frame = std::min(first_frame, sweep_stamps_s.size());
   if (from_fix) {
@@ -68,6 +69,8 @@ std::optional<OdometryStart> findOdometryStart(const std::vector<double>& sweep_
     const auto here = positioning::lidarPositionFromFix(gnss, here_s, R, extrinsics, seed);
     const auto next = positioning::lidarPositionFromFix(gnss, here_s + period_s, R, extrinsics, seed);
     if (here) start.T_map_lidar.translation() = *here;
+    // A baseline from before a cover does not place a sweep after it.
+    if (!here && !allow_local_frame) return std::nullopt;
     if (here && next) {
       start.motion_per_sweep.translation() = R.transpose() * (*next - *here);
       const odometry::AxisSigmas unknown = odometry::MotionUncertainty{}.unknown;

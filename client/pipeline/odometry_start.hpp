@@ -25,11 +25,13 @@ struct OdometryStart {
 };
 
 /// `sweep_stamps_s`: the LiDAR's sweep stamps; the start is the first FIX baseline at or after
-/// `first_frame`'s stamp. nullopt when there is no FIX baseline and `allow_local_frame` is false.
-/// `seed`: how FIX positions are taken at the sweeps (on board: from the epochs received so far).
+/// `first_frame`'s stamp, or, with `not_before_s` (a boat starting now), the latest one after it. nullopt when
+/// there is no FIX baseline, or no FIX at the start sweep itself, and `allow_local_frame` is false. `seed`: how
+/// FIX positions are taken at the sweeps (on board: from the epochs received so far).
 std::optional<OdometryStart> findOdometryStart(const std::vector<double>& sweep_stamps_s, std::size_t first_frame,
                                                const std::vector<positioning::GnssObservation>& gnss,
                                                const positioning::Extrinsics& extrinsics, bool allow_local_frame,
-                                               const positioning::SeedSettings& seed = {});
+                                               const positioning::SeedSettings& seed = {},
+                                               std::optional<double> not_before_s = std::nullopt);
 
 }  // namespace rivermap::pipeline

@@ -4,6 +4,7 @@
 
 #include "client/pipeline/odometry_start.hpp"
 #include "client/positioning/gnss_seed.hpp"
+#include "client/positioning/heading_from_baseline.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/nmea/nmea_log.hpp"
 
@@ -54,7 +55,10 @@ void OnlineLocalizer::addGnss(const positioning::GnssObservation& observation) {
 
 bool OnlineLocalizer::tryStart(double stamp_s) {
   const double period_s = 1.0 / setup_.lidar_rate_hz;
-  const auto start = findOdometryStart({stamp_s, stamp_s + period_s}, 0, gnss_, setup_.extrinsics, false, config_.pass.seed);
+  // A baseline from the last seconds only: a boat joining mid-pass has the log's early epochs too.
+  const double not_before_s = stamp_s - positioning::BaselineSettings{}.max_window_s;
+  const auto start = findOdometryStart({stamp_s, stamp_s + period_s}, 0, gnss_, setup_.extrinsics, false,
+                                       config_.pass.seed, not_before_s);
   if (!start || start->first_frame != 0) return false;  // no heading yet, or its epoch is after this sweep
   // The odom frame starts as the map frame; corrections and GNSS after a gap move it.
   odometry_.reset(start->T_map_lidar, start->motion_per_sweep, start->motion_sigma);

@@ -52,7 +52,9 @@ std::optional<FloatPosition> lidarPositionFromFloat(const std::vector<GnssObserv
 }
 
 std::optional<Eigen::Isometry3d> startPoseFromFix(const std::vector<GnssObservation>& observations,
-                                                  const Extrinsics& extrinsics, double* stamp_s, double not_before_s) {
+                                                  const Extrinsics& extrinsics, double* stamp_s, double not_before_s,
+                                                  bool latest) {
+  std::optional<Eigen::Isometry3d> found;
   std::vector<BaselinePoint> history;
   for (const auto& o : observations) {
     if (o.stamp_s < not_before_s) continue;
@@ -64,9 +66,10 @@ std::optional<Eigen::Isometry3d> startPoseFromFix(const std::vector<GnssObservat
     const BaselineHeading heading = latestBaselineHeading(history);
     if (!heading.valid) continue;
     if (stamp_s) *stamp_s = o.stamp_s;
-    return initialLidarPose(o.p_map_antenna, heading.heading_rad, extrinsics.T_body_antenna, extrinsics.T_body_lidar);
+    found = initialLidarPose(o.p_map_antenna, heading.heading_rad, extrinsics.T_body_antenna, extrinsics.T_body_lidar);
+    if (!latest) break;
   }
-  return std::nullopt;
+  return found;
 }
 
 }  // namespace rivermap::positioning

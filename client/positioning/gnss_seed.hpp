@@ -38,9 +38,9 @@ std::optional<FloatPosition> lidarPositionFromFloat(const std::vector<GnssObserv
 
 /// T_map_lidar at the first FIX epoch at or after `not_before_s` whose baseline heading is valid (moving,
 /// not turning on the spot), level (roll = pitch = 0); nullopt when there is no such epoch. `stamp_s`
-/// receives its time.
+/// receives its time. `latest`: the last such epoch instead (a boat starting now, from what it has received).
 std::optional<Eigen::Isometry3d> startPoseFromFix(const std::vector<GnssObservation>& observations,
                                                   const Extrinsics& extrinsics, double* stamp_s = nullptr,
-                                                  double not_before_s = -1e300);
+                                                  double not_before_s = -1e300, bool latest = false);
 
 }  // namespace rivermap::positioning

@@ -91,6 +91,23 @@ TEST(pipeline_online_localizer, WithoutCorrectionsItFollowsTheOfflineGnssSlamOnW
   EXPECT_LT(causal_m, offline_m + 0.01);
 }
 
+// A boat that joins a pass at sweep 120 (12 s, in FLOAT until 15 s) has the log's first epochs too: it starts
+// from a baseline of the FIX run that comes back, where it is then (it started 70 m back, at the pass's first
+// baseline: the fleet's boat-2), not from the one before the FLOAT.
+TEST(pipeline_online_localizer, ABoatJoiningMidPassStartsWhereItIs) {
+  const auto& pass = ShortSurvey::get().pass;
+  OnlineLocalizer localizer = localizerFor(pass, config());
+  const Trajectory truth = pass.lidarGroundTruth("vlp32c");
+  std::optional<std::pair<std::size_t, OnlineStep>> first;
+  replayPass(pass, "vlp32c", localizer, 120, 60, [&](std::size_t frame, const OnlineStep& step) {
+    if (!first) first = std::pair{frame, step};
+  });
+  ASSERT_TRUE(first.has_value());
+  EXPECT_GE(first->first, 150u);  // FIX again from 15.0 s, and 2 m of it
+  EXPECT_LE(first->first, 165u);
+  EXPECT_LT((first->second.T_map_lidar.translation() - truth[first->first].T_map_frame.translation()).head<2>().norm(), 0.1);
+}
+
 // Before the first FIX baseline the boat places nothing; with no GNSS at all it never starts.
 TEST(pipeline_online_localizer, NothingIsPlacedBeforeAFixBaseline) {
   const auto& pass = ShortSurvey::get().pass;

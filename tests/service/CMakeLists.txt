@@ -33,19 +33,20 @@ add_test(NAME service_fleet_three_boats_tiny_product_chain
   COMMAND rivermap-fleet --map "${_service}/tiny_map" --out "${_service}/fleet_chain" ${_boats})
 set_tests_properties(service_fleet_three_boats_tiny_product_chain PROPERTIES FIXTURES_REQUIRED service_tiny_map
   FIXTURES_SETUP service_fleet_chain TIMEOUT 600 RUN_SERIAL TRUE)
-# Long-cover gates. The fleet runs over real DDS with real timing, so when a correction lands differs from run
-# to run. Measured since the motion model averages the last second (2026-12-17), three runs each: ground-truth
-# map 2.5-4.1 cm per boat, product chain 6.7-8.4 cm (docs/service.md). The ground-truth map is gated at the
-# issue's 10 cm; the product chain, whose map is itself a few centimetres off, at 15 cm.
+# Gates, overall and in the long cover. The fleet runs over real DDS with real timing, so when a correction lands
+# differs from run to run. Measured 2026-12-20 (sim at the sensor's own beams, causal localizer): ground-truth
+# map 1.7-1.8 cm overall, 0.7-1.2 cm long cover; product chain 2.0-2.4 cm overall, 1.0-1.7 cm long cover. An
+# overall gate was missing: a boat that started 70 m back at the pass's first baseline passed (2.1 m overall,
+# 1 cm in the long cover).
 foreach(boat boat-1 boat-2 boat-3)
-  add_test(NAME service_fleet_${boat}_long_cover
-    COMMAND ${CMAKE_COMMAND} -DREPORT=${_service}/fleet/${boat}.eval.json "-DCHECKS=long_cover:horizontal:0.10"
-            -P "${PROJECT_SOURCE_DIR}/tests/odometry/check_ate.cmake")
-  set_tests_properties(service_fleet_${boat}_long_cover PROPERTIES FIXTURES_REQUIRED service_fleet)
-  add_test(NAME service_fleet_chain_${boat}_long_cover
-    COMMAND ${CMAKE_COMMAND} -DREPORT=${_service}/fleet_chain/${boat}.eval.json "-DCHECKS=long_cover:horizontal:0.15"
-            -P "${PROJECT_SOURCE_DIR}/tests/odometry/check_ate.cmake")
-  set_tests_properties(service_fleet_chain_${boat}_long_cover PROPERTIES FIXTURES_REQUIRED service_fleet_chain)
+  add_test(NAME service_fleet_${boat}_ate
+    COMMAND ${CMAKE_COMMAND} -DREPORT=${_service}/fleet/${boat}.eval.json
+            "-DCHECKS=all:horizontal:0.04;long_cover:horizontal:0.04" -P "${PROJECT_SOURCE_DIR}/tests/odometry/check_ate.cmake")
+  set_tests_properties(service_fleet_${boat}_ate PROPERTIES FIXTURES_REQUIRED service_fleet)
+  add_test(NAME service_fleet_chain_${boat}_ate
+    COMMAND ${CMAKE_COMMAND} -DREPORT=${_service}/fleet_chain/${boat}.eval.json
+            "-DCHECKS=all:horizontal:0.05;long_cover:horizontal:0.05" -P "${PROJECT_SOURCE_DIR}/tests/odometry/check_ate.cmake")
+  set_tests_properties(service_fleet_chain_${boat}_ate PROPERTIES FIXTURES_REQUIRED service_fleet_chain)
 endforeach()
 
 # The server is killed (SIGKILL) 8 s into a run and back 4 s later: both boats sail on, are answered

@@ -3,16 +3,11 @@
 #include <chrono>
 #include <cstring>
 
+#include "shared/core/clocks.hpp"
 #include "shared/dds/message_conversions.hpp"
 #include "shared/dds/scan_codec.hpp"
 
 namespace rivermap::link {
-
-namespace {
-double steadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-}  // namespace
 
 ShoreLink::ShoreLink(const ShoreLinkConfig& config)
     : config_(config),
@@ -23,7 +18,8 @@ ShoreLink::ShoreLink(const ShoreLinkConfig& config)
       chunk_reader_(participant_.createReader(dds::Topic::kTileChunk)),
       catalog_reader_(participant_.createReader(dds::Topic::kTileCatalog)),
       server_status_reader_(participant_.createReader(dds::Topic::kServerStatus)),
-      boat_status_writer_(participant_.createWriter(dds::Topic::kBoatStatus)) {}
+      boat_status_writer_(participant_.createWriter(dds::Topic::kBoatStatus)),
+      boat_pose_writer_(participant_.createWriter(dds::Topic::kBoatPose)) {}
 
 ShoreLink::~ShoreLink() = default;
 
@@ -126,6 +122,12 @@ double ShoreLink::secondsSinceServerStatus() {
 void ShoreLink::publishStatus(rivermap_msg_BoatStatus& status) {
   dds::copyBounded(status.boat_id, config_.boat_id);
   dds_write(boat_status_writer_, &status);
+}
+
+void ShoreLink::publishPose(rivermap_msg_BoatPose& pose) {
+  dds::copyBounded(pose.boat_id, config_.boat_id);
+  dds::copyBounded(pose.frame_id, "map");
+  dds_write(boat_pose_writer_, &pose);
 }
 
 }  // namespace rivermap::link

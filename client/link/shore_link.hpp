@@ -72,13 +72,15 @@ class ShoreLink {
   double secondsSinceServerStatus();
 
   void publishStatus(rivermap_msg_BoatStatus& status);
+  /// The fused pose at sweep rate (rivermap/boat_pose); boat_id is filled in.
+  void publishPose(rivermap_msg_BoatPose& pose);
   const std::string& boatId() const { return config_.boat_id; }
 
  private:
   ShoreLinkConfig config_;
   dds::Participant participant_;
   dds_entity_t upload_writer_, correction_reader_, request_writer_, chunk_reader_, catalog_reader_,
-      server_status_reader_, boat_status_writer_;
+      server_status_reader_, boat_status_writer_, boat_pose_writer_;
   std::vector<std::int16_t> xyz_q_;  ///< reused
   double last_server_status_s_ = -1.0;
 };

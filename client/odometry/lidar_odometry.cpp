@@ -47,6 +47,10 @@ void LidarOdometry::reset(const Eigen::Isometry3d& T_map_lidar, const Eigen::Iso
   last_informed_.fill(false);
 }
 
+void LidarOdometry::loseMotion() {
+  for (std::size_t a = 0; a < 2; ++a) motion_variance_[a] = std::max(motion_variance_[a], config_.motion.unknown[a] * config_.motion.unknown[a]);
+}
+
 AxisSigmas LidarOdometry::motionSigma() const {
   AxisSigmas sigma{};
   for (std::size_t a = 0; a < 6; ++a) sigma[a] = std::sqrt(motion_variance_[a]);

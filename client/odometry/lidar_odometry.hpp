@@ -110,6 +110,9 @@ class LidarOdometry {
   Eigen::Isometry3d predict(double stamp_s) const;
   /// How well the motion model's velocity is known after the last sweep (its step per sweep, sensor frame).
   AxisSigmas motionSigma() const;
+  /// The sensor went unseen for a while (a silent LiDAR): its velocity in x and y is no longer known, so the
+  /// next sweep is searched for around the last velocity's extrapolation.
+  void loseMotion();
   /// The deskewed sweep of the last call, sensor frame at its first firing.
   const std::vector<Eigen::Vector3d>& lastDeskewed() const { return deskewed_; }
 

@@ -53,6 +53,8 @@ class OnlineLocalizer {
   /// One sweep, in time order; nullopt while the boat still waits for a FIX baseline to start from.
   std::optional<OnlineStep> step(const io::LidarCloud& cloud, double stamp_s);
   bool started() const { return started_; }
+  /// The LiDAR was silent for a while: the odometry's next guess is searched for (LidarOdometry::loseMotion).
+  void lidarGap() { odometry_.loseMotion(); }
   /// The deskewed sweep of the last step (sensor frame at the sweep stamp): what is uploaded.
   const std::vector<Eigen::Vector3d>& lastDeskewed() const { return odometry_.lastDeskewed(); }
 

@@ -6,6 +6,7 @@
 #include "rivermap/relocalization.h"
 #include "rivermap/tiles.h"
 #include "server/service/tile_transfer.hpp"
+#include "shared/core/clocks.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/dds/message_conversions.hpp"
 #include "shared/dds/scan_codec.hpp"
@@ -19,9 +20,6 @@ namespace rivermap::service {
 
 namespace {
 
-double steadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 double utcSeconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();

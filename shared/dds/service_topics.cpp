@@ -16,6 +16,7 @@ const TopicSpec& topicSpec(Topic topic) {
       {"rivermap/boat_status", &rivermap_msg_BoatStatus_desc, false, false, 1},
       {"rivermap/server_status", &rivermap_msg_ServerStatus_desc, true, true, 1},
       {"rivermap/fleet_status", &rivermap_msg_FleetEntry_desc, true, true, 1},
+      {"rivermap/boat_pose", &rivermap_msg_BoatPose_desc, false, false, 1},
   };
   return kSpecs[static_cast<int>(topic)];
 }

@@ -8,7 +8,8 @@
 namespace rivermap::dds {
 
 enum class Topic {
-  kScanUpload, kCorrection, kTileCatalog, kTileRequest, kTileChunk, kBoatStatus, kServerStatus, kFleetStatus
+  kScanUpload, kCorrection, kTileCatalog, kTileRequest, kTileChunk, kBoatStatus, kServerStatus, kFleetStatus,
+  kBoatPose
 };
 
 struct TopicSpec {

@@ -1,0 +1,7 @@
+# The onboard runtime: one loop for a recorded pass replayed and for live sensors (sensor sources), the pose
+# outputs (DDS BoatPose, NMEA 0183), the run logs, the boat's configuration.
+rivermap_library(onboard
+  SOURCES recorded_pass_source.cpp lidar_clock.cpp lidar_receiver.cpp gnss_receiver.cpp live_sensor_source.cpp
+          run_logs.cpp onboard_runtime.cpp onboard_runtime_shore.cpp boat_config.cpp
+  PUBLIC_DEPS rivermap::pipeline rivermap::link rivermap::dataset rivermap::sensors Threads::Threads
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,0 +1,31 @@
+#pragma once
+// A GNSS receiver's NMEA log as a stream of lines, each ended by CR LF as a receiver sends them and stamped by
+// readStampedNmeaLines (its own time of day on the log's date).
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "client/replay/timed_message.hpp"
+
+namespace rivermap::replay {
+
+class NmeaStream : public MessageStream {
+ public:
+  /// Reads the whole log (a few MB per hour); throws InputError naming the file (readStampedNmeaLines).
+  explicit NmeaStream(const std::filesystem::path& log);
+
+  bool next(TimedMessage& out) override;
+  void seekBefore(double stamp_s) override;
+  std::size_t lines() const { return lines_.size(); }
+
+ private:
+  struct Line {
+    double stamp_s;
+    std::string bytes;  ///< with CR LF
+  };
+  std::vector<Line> lines_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace rivermap::replay

@@ -1,0 +1,97 @@
+#include "client/replay/replay_session.hpp"
+
+#include <algorithm>
+
+#include "client/replay/nmea_stream.hpp"
+#include "client/replay/udp_sink.hpp"
+#include "shared/core/input_error.hpp"
+
+namespace rivermap::replay {
+namespace {
+
+void checkNames(const std::vector<LidarSource>& lidars) {
+  for (std::size_t i = 0; i < lidars.size(); ++i) {
+    if (lidars[i].name == kGnssStreamName)
+      throw InputError("LiDAR '" + kGnssStreamName + "' (" + lidars[i].capture.file.string() + "): '" +
+                       kGnssStreamName + "' names the GNSS log in faults and reports; give the LiDAR another name");
+    for (std::size_t j = 0; j < i; ++j)
+      if (lidars[j].name == lidars[i].name)
+        throw InputError("LiDAR '" + lidars[i].name + "' (" + lidars[i].capture.file.string() +
+                         "): a LiDAR of that name is played already (" + lidars[j].capture.file.string() + ")");
+  }
+}
+
+std::string portsText(const velodyne::VelodynePorts& ports) {
+  return std::to_string(ports.data) + "/" + std::to_string(ports.position);
+}
+
+}  // namespace
+
+ReplaySession::ReplaySession(const ReplayConfig& config) {
+  validatePlaySettings(config.play);
+  std::vector<LidarSource> lidars;
+  std::filesystem::path log = config.nmea_log;
+  if (!config.pass.empty()) {
+    PassSources pass = passSources(config.pass, config.skip_lidars);
+    lidars = std::move(pass.lidars);
+    if (log.empty()) log = pass.nmea_log;
+  } else if (!config.skip_lidars.empty()) {
+    throw InputError("--skip-lidar " + config.skip_lidars.front() + ": there is no pass folder to skip it in");
+  }
+  lidars.insert(lidars.end(), config.lidar_files.begin(), config.lidar_files.end());
+  checkNames(lidars);
+  offsetPorts(lidars, config.port_offset);
+  const bool gnss_sink = !config.nmea_pty.empty() || config.nmea_udp;
+  if (!config.nmea_log.empty() && !gnss_sink)
+    throw InputError("--nmea " + log.string() + ": give --nmea-pty or --nmea-udp to play it");
+  if (lidars.empty() && !gnss_sink)
+    throw InputError("nothing to play: give a pass folder, --lidar, or --nmea with --nmea-pty / --nmea-udp");
+  std::vector<PlayedStream> streams;
+  addLidars(std::move(lidars), config, streams);
+  if (gnss_sink)
+    addGnss(log, config, streams);
+  else if (!log.empty())
+    plan_.push_back(kGnssStreamName + ": " + log.string() + " not played (no --nmea-pty or --nmea-udp)");
+  player_ = std::make_unique<StreamPlayer>(std::move(streams), config.play, config.faults);
+}
+
+ReplaySession::~ReplaySession() = default;
+
+void ReplaySession::addLidars(std::vector<LidarSource> lidars, const ReplayConfig& config,
+                              std::vector<PlayedStream>& streams) {
+  for (auto& lidar : lidars) {
+    UdpSinkSettings udp;
+    udp.host = config.host;
+    udp.label = "udp " + config.host + ":" + portsText(lidar.capture.send_ports);
+    sinks_.push_back(std::make_unique<UdpSink>(udp));
+    const std::string file = lidar.capture.file.string();
+    plan_.push_back(lidar.name + ": " + file + " -> " + sinks_.back()->describe() + " (data/position)");
+    streams.push_back(
+        {lidar.name, file, std::make_unique<CaptureStream>(std::move(lidar.capture)), {sinks_.back().get()}});
+  }
+}
+
+void ReplaySession::addGnss(const std::filesystem::path& log, const ReplayConfig& config,
+                            std::vector<PlayedStream>& streams) {
+  if (log.empty()) throw InputError("--nmea-pty / --nmea-udp: no NMEA log to play (give a pass folder or --nmea)");
+  PlayedStream gnss{kGnssStreamName, log.string(), std::make_unique<NmeaStream>(log), {}};
+  if (!config.nmea_pty.empty()) {
+    auto pty = std::make_unique<PtySink>(config.nmea_pty);
+    pty_ = pty.get();
+    sinks_.push_back(std::move(pty));
+    gnss.sinks.push_back(sinks_.back().get());
+  }
+  if (config.nmea_udp) {
+    UdpSinkSettings udp;
+    udp.host = config.nmea_udp->host;
+    udp.port = config.nmea_udp->port;
+    sinks_.push_back(std::make_unique<UdpSink>(udp));
+    gnss.sinks.push_back(sinks_.back().get());
+  }
+  std::string targets;
+  for (const auto* sink : gnss.sinks) targets += (targets.empty() ? "" : ", ") + sink->describe();
+  plan_.push_back(kGnssStreamName + ": " + log.string() + " -> " + targets + " (NMEA lines)");
+  streams.push_back(std::move(gnss));
+}
+
+}  // namespace rivermap::replay

@@ -345,9 +345,12 @@ ScenarioConfig parseScenarioJson(const std::string& text, const std::string& whe
 std::filesystem::path scenarioDirectory() { return RIVERMAP_SCENARIO_DIR; }
 
 ScenarioConfig loadScenario(const std::string& name_or_path) {
+  // A file of that name, else a named scenario (a folder of the same name, e.g. an earlier run's output, is
+  // not a scenario file).
   std::filesystem::path path(name_or_path);
-  if (!std::filesystem::exists(path) && path.extension().empty()) path = scenarioDirectory() / (name_or_path + ".json");
-  if (!std::filesystem::exists(path))
+  if (!std::filesystem::is_regular_file(path) && path.extension().empty())
+    path = scenarioDirectory() / (name_or_path + ".json");
+  if (!std::filesystem::is_regular_file(path))
     throw InputError("scenario '" + name_or_path + "': no such file, and no named scenario in " +
                      scenarioDirectory().string());
   ScenarioConfig scenario = parseScenarioJson(io::readFile(path), path.string());

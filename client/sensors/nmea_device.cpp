@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/stat.h>
-#include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -13,6 +12,7 @@
 #include <cstring>
 #include <thread>
 
+#include "client/sensors/serial_port.hpp"
 #include "shared/core/input_error.hpp"
 
 namespace rivermap::sensors {
@@ -21,36 +21,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr std::size_t kReadChunk = 4096;
 constexpr int kLongestWait_ms = 100;  // so retries and silence checks stay timely
-
-speed_t termiosSpeed(int baud) {
-  switch (baud) {
-    case 4800: return B4800;
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 921600: return B921600;
-    default: return B0;
-  }
-}
-
-// Raw 8N1, no flow control, no modem control lines: receivers send plain lines and ignore DTR.
-bool configureSerial(int fd, int baud, std::string& why) {
-  termios tty{};
-  if (tcgetattr(fd, &tty) != 0) return why = std::strerror(errno), false;
-  cfmakeraw(&tty);
-  tty.c_cflag |= CLOCAL | CREAD;
-  tty.c_cflag &= ~(CSTOPB | PARENB | CRTSCTS);
-  tty.c_cc[VMIN] = 0;
-  tty.c_cc[VTIME] = 0;
-  cfsetispeed(&tty, termiosSpeed(baud));
-  cfsetospeed(&tty, termiosSpeed(baud));
-  if (tcsetattr(fd, TCSANOW, &tty) != 0) return why = std::strerror(errno), false;
-  return true;
-}
 
 std::string seconds(double value_s) {
   char text[32];
@@ -62,7 +32,7 @@ std::string seconds(double value_s) {
 
 NmeaDeviceReader::NmeaDeviceReader(NmeaDeviceSettings settings, LinkEventHandler on_event)
     : settings_(std::move(settings)), on_event_(std::move(on_event)), reconnector_(settings_.retry) {
-  if (termiosSpeed(settings_.baud) == B0)
+  if (!isSerialBaud(settings_.baud))
     throw InputError("NMEA device " + settings_.device.string() + ": baud " + std::to_string(settings_.baud) +
                      " is not one of 4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600");
 }

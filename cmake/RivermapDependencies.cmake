@@ -10,6 +10,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)   # PNG plots of the evaluation tool
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)  # Velodyne captures (pcap files); before PCL, whose pcap support needs it
 pkg_check_modules(GPS REQUIRED IMPORTED_TARGET libgps)    # live GNSS through gpsd's own client library
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)  # sd_notify: readiness and the watchdog under systemd
 find_package(yaml-cpp 0.7 REQUIRED)                       # Velodyne calibrations in the ROS velodyne_pointcloud YAML
 find_package(OpenSSL 3.0 REQUIRED COMPONENTS Crypto)      # SHA-256 of map tiles (libcrypto only: OpenSSL::Crypto)
 

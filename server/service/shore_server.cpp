@@ -299,7 +299,7 @@ void ShoreServer::publishStatus(double now_s) {
   for (const auto& entry : fleet) dds_write(fleet_writer_, &entry);
 }
 
-void ShoreServer::run(const std::atomic<bool>& stop) {
+void ShoreServer::run(const std::atomic<bool>& stop, const std::function<void(double)>& on_tick) {
   double next_status_s = 0.0;
   while (!stop.load()) {
     dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(100));
@@ -310,6 +310,7 @@ void ShoreServer::run(const std::atomic<bool>& stop) {
       publishStatus(now_s);
       next_status_s = now_s + config_.status_period_s;
     }
+    if (on_tick) on_tick(now_s);
   }
   queue_->stop();
 }

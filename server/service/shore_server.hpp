@@ -4,6 +4,7 @@
 // and its own health over DDS. run() returns when `stop` becomes true (SIGTERM in rivermap-server).
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -45,7 +46,8 @@ class ShoreServer {
   explicit ShoreServer(ShoreServerConfig config);
   ~ShoreServer();
 
-  void run(const std::atomic<bool>& stop);
+  /// Serves until `stop`; `on_tick(now_s)` runs on this thread after every wait (at least every 0.1 s).
+  void run(const std::atomic<bool>& stop, const std::function<void(double)>& on_tick = {});
   ShoreServerCounters counters() const;
   const map::MapManifest& manifest() const { return store_.manifest(); }
 

@@ -1,1 +1,1 @@
-rivermap_program(rivermap-server SOURCES main.cpp DEPS rivermap::service CLI11::CLI11)
+rivermap_program(rivermap-server SOURCES main.cpp DEPS rivermap::service rivermap::systemd CLI11::CLI11)

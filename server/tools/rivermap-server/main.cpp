@@ -13,6 +13,7 @@
 #include "server/service/shore_server.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/dds/dds_profile.hpp"
+#include "shared/systemd/notifier.hpp"
 
 namespace {
 
@@ -62,7 +63,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "rivermap-server: map %s (version %lld, %zu tiles), %zu workers, domain %d: serving\n",
                    config.map_folder.string().c_str(), server.manifest().map_version, server.manifest().tiles.size(),
                    config.workers, static_cast<int>(config.domain_id));
-    server.run(g_stop);
+    rivermap::systemd::Notifier systemd;  // under systemd (Type=notify): ready once the map is loaded, then the watchdog
+    systemd.ready("serving " + config.map_folder.string());
+    server.run(g_stop, [&](double now_s) { systemd.alive(now_s); });
+    systemd.stopping();
     const auto c = server.counters();
     if (!quiet)
       std::fprintf(stderr,

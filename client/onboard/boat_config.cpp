@@ -158,6 +158,8 @@ YAML::Node mountingNode(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
   n["translation_m"] = std::vector<double>{t.x(), t.y(), t.z()};
   n["rotation_xyzw"] = std::vector<double>{q.x(), q.y(), q.z(), q.w()};
+  n["translation_m"].SetStyle(YAML::EmitterStyle::Flow);
+  n["rotation_xyzw"].SetStyle(YAML::EmitterStyle::Flow);
   return n;
 }
 
@@ -227,19 +229,44 @@ void writeBoatConfig(const std::filesystem::path& path, const BoatConfig& c) {
   gnss["source"] = c.gnss.kind == LiveGnssSettings::Kind::kGpsd ? "gpsd" : c.gnss.kind == LiveGnssSettings::Kind::kSerial ? "serial" : "none";
   gnss["gpsd_host"] = c.gnss.gpsd.host, gnss["gpsd_port"] = c.gnss.gpsd.port;
   if (!c.gnss.serial.device.empty()) gnss["device"] = c.gnss.serial.device.string(), gnss["baud"] = c.gnss.serial.baud;
+  gnss["epoch_quiet_s"] = c.gnss.epoch_quiet_s;
   gnss["antenna"] = mountingNode(c.T_body_antenna);
   root["gnss"] = gnss;
   root["shore"]["dds_domain"] = c.dds_domain;
   if (!c.dds_profile.empty()) root["shore"]["dds_profile"] = c.dds_profile.string();
   root["shore"]["upload_every"] = c.upload_every;
   if (!c.tile_cache.empty()) root["shore"]["tile_cache"] = c.tile_cache.string(), root["shore"]["tile_radius_m"] = c.tile_radius_m;
-  if (!c.recording_folder.empty()) root["recording"]["folder"] = c.recording_folder.string();
+  if (!c.recording_folder.empty()) {
+    root["recording"]["folder"] = c.recording_folder.string();
+    root["recording"]["budget_gb"] = c.recording_budget_gb, root["recording"]["rotate_s"] = c.recording_rotate_s;
+  }
   if (!c.trajectory_log.empty()) root["recording"]["trajectory_log"] = c.trajectory_log.string();
   if (!c.nmea_output.udp.empty()) root["outputs"]["nmea_udp"] = c.nmea_output.udp;
   if (!c.nmea_output.serial.empty()) root["outputs"]["nmea_serial"] = c.nmea_output.serial.string();
+  if (root["outputs"]) root["outputs"]["nmea_baud"] = c.nmea_output.baud, root["outputs"]["nmea_talker"] = c.nmea_output.talker;
   YAML::Emitter out;
+  out.SetDoublePrecision(12);
   out << root;
   io::writeFileAtomically(path, std::string(out.c_str()) + "\n");
+}
+
+BoatConfig boatConfigOf(const dataset::PassDataset& pass, const std::string& odometry_lidar, int port_offset) {
+  const auto& m = pass.manifest();
+  BoatConfig c;
+  c.projection = m.projection;
+  c.water_level_m = m.water_level_m;
+  c.T_body_antenna = m.gnss.T_body_antenna;
+  m.lidar(odometry_lidar);  // InputError naming it when the pass has none
+  for (const auto& entry : m.lidars) {
+    BoatLidar l;
+    l.name = entry.name, l.model = entry.model, l.odometry = entry.name == odometry_lidar;
+    l.data_port = entry.data_port + port_offset, l.position_port = entry.position_port + port_offset;
+    l.bind_address = "127.0.0.1";
+    if (!entry.calibration.empty()) l.calibration = std::filesystem::absolute(pass.resolve(entry.calibration));
+    l.T_body_sensor = entry.T_body_sensor;
+    c.lidars.push_back(l);
+  }
+  return c;
 }
 
 LiveSettings liveSettingsOf(const BoatConfig& c) {

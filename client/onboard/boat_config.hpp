@@ -10,6 +10,7 @@
 #include "client/onboard/gnss_receiver.hpp"
 #include "client/onboard/live_sensor_source.hpp"
 #include "client/pipeline/online_localizer.hpp"
+#include "shared/dataset/pass_dataset.hpp"
 #include "shared/geo/map_projection.hpp"
 
 namespace rivermap::onboard {
@@ -54,6 +55,11 @@ struct BoatConfig {
 
 BoatConfig readBoatConfig(const std::filesystem::path& path);
 void writeBoatConfig(const std::filesystem::path& path, const BoatConfig& config);
+
+/// The boat a recorded pass was made by (its mountings, map frame, water level, its LiDARs on their capture
+/// ports moved by `port_offset`; `odometry_lidar` takes the odometry role), with GNSS from gpsd: a
+/// configuration that a live client fed the same pass by rivermap-replay runs as that boat.
+BoatConfig boatConfigOf(const dataset::PassDataset& pass, const std::string& odometry_lidar, int port_offset = 0);
 
 /// The live sensors of `config` (calibrations read: InputError naming the file).
 LiveSettings liveSettingsOf(const BoatConfig& config);

@@ -11,7 +11,7 @@ constexpr double kPoll_s = 0.025;  ///< receiver threads look at the stop flag t
 LiveSensorSource::LiveSensorSource(const LiveSettings& settings, sensors::LinkEventHandler on_event)
     : settings_(settings), waiting_sweeps_(settings.lidars.size(), 0), dropped_(settings.lidars.size(), 0),
       lidar_health_(settings.lidars.size()) {
-  for (const auto& lidar : settings.lidars) receivers_.push_back(std::make_unique<LidarReceiver>(lidar));
+  for (const auto& lidar : settings.lidars) receivers_.push_back(std::make_unique<LidarReceiver>(lidar, settings.packet_tap));
   gnss_ = std::make_unique<GnssReceiver>(settings.gnss, std::move(on_event));
   gnss_health_.source = gnss_->name();
   for (std::size_t i = 0; i < receivers_.size(); ++i) {
@@ -60,6 +60,8 @@ void LiveSensorSource::gnssLoop() {
     epochs.clear();
     gnss_->poll(kPoll_s, epochs);
     if (epochs.empty()) continue;
+    if (settings_.epoch_tap)
+      for (const auto& epoch : epochs) settings_.epoch_tap(epoch.fix);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       for (auto& epoch : epochs) {

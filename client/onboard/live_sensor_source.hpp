@@ -16,11 +16,16 @@
 
 namespace rivermap::onboard {
 
+/// Every GNSS epoch as received, for recording (called on the GNSS thread).
+using EpochTap = std::function<void(const nmea::GnssFix& fix)>;
+
 struct LiveSettings {
   std::vector<LiveLidarSettings> lidars;
   LiveGnssSettings gnss;
   std::size_t max_waiting_sweeps = 1;   ///< per LiDAR; older ones are dropped
   std::size_t max_waiting_epochs = 64;
+  PacketTap packet_tap;  ///< optional: every LiDAR datagram (recording in service)
+  EpochTap epoch_tap;    ///< optional: every GNSS epoch
 };
 
 class LiveSensorSource : public SensorSource {

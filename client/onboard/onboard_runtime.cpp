@@ -30,6 +30,17 @@ const char* toString(BoatMode mode) {
   return "?";
 }
 
+std::string faultNames(std::uint32_t faults) {
+  static const std::pair<std::uint32_t, const char*> kNames[] = {
+      {rivermap_msg_FAULT_LIDAR_SILENT, "lidar_silent"},     {rivermap_msg_FAULT_GNSS_SILENT, "gnss_silent"},
+      {rivermap_msg_FAULT_CLOCK_JUMP, "clock_jump"},         {rivermap_msg_FAULT_SWEEPS_DROPPED, "sweeps_dropped"},
+      {rivermap_msg_FAULT_PACKET_LOSS, "packet_loss"},       {rivermap_msg_FAULT_DIAGONAL_SILENT, "other_lidar_silent"}};
+  std::string names;
+  for (const auto& [bit, name] : kNames)
+    if (faults & bit) names += (names.empty() ? "" : ",") + std::string(name);
+  return names.empty() ? "none" : names;
+}
+
 OnboardRuntime::OnboardRuntime(const pipeline::BoatSetup& setup, const geo::ProjectionSpec& projection,
                                const RuntimeConfig& config, link::ShoreLink* link, link::TileCache* tiles, RunLogs* logs,
                                std::vector<PoseOutput*> outputs)
@@ -45,6 +56,7 @@ void OnboardRuntime::handle(SensorEvent& event) {
 void OnboardRuntime::onGnss(const GnssEpoch& epoch) {
   ++stats_.gnss_epochs;
   last_gnss_host_s_ = epoch.received_host_s;
+  if (std::isfinite(epoch.fix.stamp_s)) last_data_stamp_s_ = std::max(last_data_stamp_s_, epoch.fix.stamp_s);
   last_gnss_quality_ = static_cast<int>(epoch.fix.kind);
   const auto observations = positioning::toObservations({epoch.fix}, projection_);
   if (observations.empty()) return;  // no satellite solution: nothing to observe
@@ -55,6 +67,7 @@ void OnboardRuntime::onGnss(const GnssEpoch& epoch) {
 void OnboardRuntime::onSweep(LidarSweep& sweep) {
   if (sweep.lidar != config_.localizer.pass.lidar) return;  // the diagonal LiDAR: recorded, not matched (yet)
   ++stats_.sweeps;
+  last_data_stamp_s_ = std::max(last_data_stamp_s_, sweep.stamp_s);
   // Back after a silence: the odometry's velocity is old, so its next guess is searched for around it.
   if (last_sweep_host_s_ >= 0.0 && sweep.complete_host_s - last_sweep_host_s_ > 2.0 * config_.lidar_timeout_s) {
     localizer_.lidarGap();

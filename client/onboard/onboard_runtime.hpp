@@ -30,7 +30,7 @@ struct RuntimeConfig {
   double tile_radius_m = 150.0;     ///< tiles fetched around the boat (with a tile cache)
   double status_period_s = 1.0;
   double lidar_timeout_s = 0.5;     ///< no sweep for this long: the LiDAR is silent
-  double gnss_timeout_s = 2.0;      ///< no epoch for this long: GNSS is silent
+  double gnss_timeout_s = 1.0;      ///< no epoch for this long (five at 5 Hz): GNSS is silent
   double fault_memory_s = 60.0;     ///< clock jumps, dropped sweeps, packet loss are reported this long
 };
 
@@ -44,6 +44,9 @@ struct RuntimeStats {
   double matching_ms = 0.0;  ///< the odometry's preprocessing, matching and map over all sweeps
   std::size_t lidar_gaps = 0;  ///< times the LiDAR fell silent and came back
 };
+
+/// The FAULT_* bits of BoatStatus by name ("lidar_silent,gnss_silent"; "none").
+std::string faultNames(std::uint32_t faults);
 
 class OnboardRuntime {
  public:
@@ -66,6 +69,11 @@ class OnboardRuntime {
  private:
   struct Upload {
     double sent_host_s = 0.0, scan_stamp_s = 0.0;
+  };
+  struct StatusPose {
+    double stamp_s = 0.0;
+    Eigen::Isometry3d T_map_lidar = Eigen::Isometry3d::Identity();
+    Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
   };
   void onGnss(const GnssEpoch& epoch);
   void onSweep(LidarSweep& sweep);
@@ -94,6 +102,7 @@ class OnboardRuntime {
   std::uint32_t request_id_ = 0, tile_request_id_ = 0;
   std::vector<Eigen::Vector3d> scan_;  ///< reused upload buffer
   std::optional<pipeline::OnlineStep> last_step_;
+  std::optional<StatusPose> gnss_only_pose_;  ///< the last pose the GNSS alone gave (LiDAR silent)
   double last_sweep_host_s_ = -1.0, last_gnss_host_s_ = -1.0, last_status_host_s_ = -1e300;
   double last_applied_scan_s_ = -1.0, last_correction_latency_ms_ = -1.0;
   int last_gnss_quality_ = 0;
@@ -101,6 +110,7 @@ class OnboardRuntime {
   std::optional<map::TileId> last_tile_;
   std::size_t seen_drops_ = 0, seen_jumps_ = 0;
   double first_event_host_s_ = -1.0;  ///< the logs' received_s count from here
+  double last_data_stamp_s_ = 0.0;    ///< UTC of the newest sweep or epoch
   double last_drop_host_s_ = -1e300;
 };
 

@@ -125,12 +125,25 @@ void OnboardRuntime::updateFaults(const SensorHealth& health, double now_s) {
 }
 
 void OnboardRuntime::publishStatus(const SensorHealth& health) {
-  if (!link_) return;
   const double now_s = steadySeconds();
+  double loss = 0.0;
+  for (const auto& lidar : health.lidars)
+    if (lidar.lidar == config_.localizer.pass.lidar) loss = lidar.recent_loss_ratio;
+  if (logs_ && first_event_host_s_ >= 0.0)  // the log's clock starts at the first event (BoatStatus goes out before)
+    logs_->status({now_s - first_event_host_s_, last_data_stamp_s_, toString(mode_), faults_, stats_.sweeps,
+                   stats_.placed, seen_drops_, seen_jumps_, last_sweep_host_s_ < 0.0 ? -1.0 : now_s - last_sweep_host_s_,
+                   last_gnss_host_s_ < 0.0 ? -1.0 : now_s - last_gnss_host_s_, loss});
+  if (!link_) return;
   rivermap_msg_BoatStatus status{};
-  const double stamp_s = last_step_ ? last_step_->stamp_s : utcSeconds();
-  status.stamp = dds::toStamp(stamp_s);
-  if (last_step_) dds::toMessage(last_step_->T_map_lidar, localizer_.covarianceAt(stamp_s), status.pose);
+  // The newest pose there is: the last placed sweep's, or the GNSS's alone while the LiDAR is silent.
+  if (gnss_only_pose_ && (!last_step_ || gnss_only_pose_->stamp_s > last_step_->stamp_s)) {
+    status.stamp = dds::toStamp(gnss_only_pose_->stamp_s);
+    dds::toMessage(gnss_only_pose_->T_map_lidar, gnss_only_pose_->covariance, status.pose);
+  } else {
+    const double stamp_s = last_step_ ? last_step_->stamp_s : utcSeconds();
+    status.stamp = dds::toStamp(stamp_s);
+    if (last_step_) dds::toMessage(last_step_->T_map_lidar, localizer_.covarianceAt(stamp_s), status.pose);
+  }
   status.mode = static_cast<rivermap_msg_PositioningMode>(mode_);
   status.gnss_quality = static_cast<std::uint8_t>(last_gnss_quality_);
   status.uploads_sent = static_cast<std::uint32_t>(stats_.uploads_sent);
@@ -175,6 +188,7 @@ void OnboardRuntime::publishGnssOnlyPose(const GnssEpoch& epoch) {
   if (std::isfinite(last->speed_mps)) pose.speed_mps = last->speed_mps;
   if (std::isfinite(last->course_rad)) pose.course_rad = last->course_rad;
   for (PoseOutput* output : outputs_) output->publish(pose);
+  gnss_only_pose_ = StatusPose{pose.stamp_s, T_map_lidar, pose.covariance};
 }
 
 void OnboardRuntime::drain(double timeout_s) {

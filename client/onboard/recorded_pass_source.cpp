@@ -20,8 +20,11 @@ RecordedPassSource::RecordedPassSource(const dataset::PassDataset& pass, const R
   next_sweep_ = std::min(settings.first_frame, frames.size());
   end_sweep_ = settings.max_frames ? std::min(frames.size(), next_sweep_ + settings.max_frames) : frames.size();
   recording_start_s_ = next_sweep_ < frames.size() ? frames[next_sweep_].stamp_s - kPowerOnBefore_s : 0.0;
+  // The boat is on from a second before its first sweep to the end of its last (--frames).
+  const double recording_end_s =
+      settings.max_frames && end_sweep_ > next_sweep_ ? frames[end_sweep_ - 1].stamp_s + sweep_duration_s_ : 1e300;
   for (const auto& fix : nmea::readNmeaLog(pass.resolve(pass.manifest().gnss.log)))
-    if (std::isfinite(fix.stamp_s) && fix.stamp_s >= recording_start_s_) fixes_.push_back(fix);
+    if (std::isfinite(fix.stamp_s) && fix.stamp_s >= recording_start_s_ && fix.stamp_s <= recording_end_s) fixes_.push_back(fix);
   std::stable_sort(fixes_.begin(), fixes_.end(), [](const auto& a, const auto& b) { return a.stamp_s < b.stamp_s; });
   health_.lidars.push_back({});
   health_.lidars.back().lidar = settings.lidar;

@@ -2,7 +2,7 @@
 // A recorded pass folder as the boat lived it: the GNSS log's epochs and one LiDAR's sweeps (PCD or capture),
 // each when it became available (an epoch at its stamp, a sweep at its last firing), paced at `rate` times
 // the recording's speed (0: as fast as the runtime takes them). The boat powers on at the first sweep asked
-// for: epochs from a second before it.
+// for (epochs from a second before it) and, given a number of sweeps, is off after the last one.
 #include <cstddef>
 #include <string>
 #include <vector>

@@ -42,7 +42,9 @@ RunLogs::RunLogs(const std::filesystem::path& trajectory, const std::filesystem:
               "stamp_s,mode,x_m,y_m,z_m,yaw_deg,map_from_odom_x_m,map_from_odom_y_m,map_from_odom_yaw_deg,inliers,rmse_m\n"),
       corrections_(corrections.empty() ? std::filesystem::path(trajectory.string() + ".corrections.csv") : corrections,
                    "request_id,scan_stamp_s,latency_ms,server_ms,status,verdict,mahalanobis2,fitness_m,inlier_ratio,"
-                   "correction_m,received_s,x_m,y_m,z_m,yaw_deg,reason\n") {}
+                   "correction_m,received_s,x_m,y_m,z_m,yaw_deg,reason\n"),
+      status_(trajectory.string() + ".status.csv",
+              "host_s,data_stamp_s,mode,faults,sweeps,placed,dropped,clock_jumps,lidar_age_s,gnss_age_s,packet_loss\n") {}
 
 void RunLogs::sweep(const SweepRow& r) {
   char line[320];
@@ -68,10 +70,18 @@ void RunLogs::correction(const CorrectionRow& r) {
   corrections_.write(line);
 }
 
+void RunLogs::status(const StatusRow& r) {
+  char line[256];
+  std::snprintf(line, sizeof(line), "%.3f,%.3f,%s,%u,%zu,%zu,%zu,%zu,%.3f,%.3f,%.4f\n", r.host_s, r.data_stamp_s, r.mode,
+                r.faults, r.sweeps, r.placed, r.dropped, r.clock_jumps, r.lidar_age_s, r.gnss_age_s, r.packet_loss_ratio);
+  status_.write(line);
+}
+
 void RunLogs::close() {
   trajectory_.close();
   sweeps_.close();
   corrections_.close();
+  status_.close();
 }
 
 }  // namespace rivermap::onboard

@@ -44,17 +44,27 @@ struct CorrectionRow {
   Eigen::Isometry3d T_map_sensor = Eigen::Isometry3d::Identity();
 };
 
+struct StatusRow {
+  double host_s = 0.0;      ///< since the runtime's first event
+  double data_stamp_s = 0.0;  ///< UTC of the newest sweep or epoch placed or received
+  const char* mode = "";
+  std::uint32_t faults = 0;  ///< FAULT_* bits (idl/rivermap/status.idl)
+  std::size_t sweeps = 0, placed = 0, dropped = 0, clock_jumps = 0;
+  double lidar_age_s = -1.0, gnss_age_s = -1.0, packet_loss_ratio = 0.0;
+};
+
 class RunLogs {
  public:
-  /// `trajectory`: the TUM file; the sweep and correction logs go beside it (<trajectory>.sweeps.csv,
-  /// `corrections`, default <trajectory>.corrections.csv).
+  /// `trajectory`: the TUM file; the sweep, correction and status logs go beside it (<trajectory>.sweeps.csv,
+  /// `corrections`, default <trajectory>.corrections.csv, <trajectory>.status.csv).
   RunLogs(const std::filesystem::path& trajectory, const std::filesystem::path& corrections = {});
   void sweep(const SweepRow& row);
   void correction(const CorrectionRow& row);
+  void status(const StatusRow& row);
   void close();
 
  private:
-  StreamedFile trajectory_, sweeps_, corrections_;
+  StreamedFile trajectory_, sweeps_, corrections_, status_;
 };
 
 }  // namespace rivermap::onboard

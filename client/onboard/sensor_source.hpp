@@ -14,6 +14,7 @@ struct LidarHealth {
   std::string lidar;
   double last_sweep_host_s = -1.0;   ///< negative: none yet
   std::size_t sweeps = 0, sweeps_dropped = 0;  ///< dropped: the runtime fell behind, the oldest went
+  std::size_t sweeps_torn = 0;       ///< refused: times jumped inside it, or it did not follow the last
   std::size_t packets = 0, packets_lost = 0, packets_reordered = 0;
   double recent_loss_ratio = 0.0;    ///< of the data packets over about the last minute
   bool pps_locked = false;           ///< the sensor's clock is UTC (position packets say PPS locked)

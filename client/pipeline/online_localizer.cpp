@@ -55,9 +55,13 @@ void OnlineLocalizer::addGnss(const positioning::GnssObservation& observation) {
 
 bool OnlineLocalizer::tryStart(double stamp_s) {
   const double period_s = 1.0 / setup_.lidar_rate_hz;
-  // A baseline from the last seconds only: a boat joining mid-pass has the log's early epochs too.
+  // A baseline from the last seconds only (a boat joining mid-pass has the log's early epochs too), and not
+  // from epochs after this sweep (a GNSS stream running ahead of the LiDAR's would start the boat ahead of it).
   const double not_before_s = stamp_s - positioning::BaselineSettings{}.max_window_s;
-  const auto start = findOdometryStart({stamp_s, stamp_s + period_s}, 0, gnss_, setup_.extrinsics, false,
+  const auto after_sweep = std::upper_bound(gnss_.begin(), gnss_.end(), stamp_s + period_s,
+                                            [](double t, const auto& o) { return t < o.stamp_s; });
+  const std::vector<positioning::GnssObservation> received(gnss_.begin(), after_sweep);
+  const auto start = findOdometryStart({stamp_s, stamp_s + period_s}, 0, received, setup_.extrinsics, false,
                                        config_.pass.seed, not_before_s);
   if (!start || start->first_frame != 0) return false;  // no heading yet, or its epoch is after this sweep
   // The odom frame starts as the map frame; corrections and GNSS after a gap move it.

@@ -1,1 +1,1 @@
-rivermap_program(rivermap-client SOURCES main.cpp DEPS rivermap::onboard CLI11::CLI11)
+rivermap_program(rivermap-client SOURCES main.cpp DEPS rivermap::onboard rivermap::systemd CLI11::CLI11)

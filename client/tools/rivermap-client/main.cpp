@@ -1,8 +1,8 @@
-// rivermap-client: the onboard client. Reads its sensors (a recorded pass replayed at sensor rate, or, later,
-// live sensors), runs the GNSS/SLAM odometry sweep by sweep (client/onboard's runtime), uploads every N-th
-// sweep downsampled with its prior to the shore server over DDS, applies the corrections by their scan time,
-// keeps sailing when the server is gone, fetches the map tiles around it that it lacks, publishes its pose
-// (BoatPose) and status, and writes its TUM trajectory and logs.
+// rivermap-client: the onboard client. Reads its sensors (live, from a boat's configuration file, or a recorded
+// pass replayed at sensor rate), runs the GNSS/SLAM odometry sweep by sweep (client/onboard's runtime), uploads
+// every N-th sweep downsampled with its prior to the shore server over DDS, applies the corrections by their
+// scan time, keeps sailing when the server is gone, fetches the map tiles around it that it lacks, publishes its
+// pose (BoatPose, NMEA) and status, records what it receives, and writes its TUM trajectory and logs.
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
@@ -15,9 +15,14 @@
 
 #include "client/link/shore_link.hpp"
 #include "client/link/tile_cache.hpp"
+#include "client/onboard/boat_config.hpp"
 #include "client/onboard/dds_pose_output.hpp"
+#include "client/onboard/live_sensor_source.hpp"
+#include "client/onboard/nmea_pose_output.hpp"
 #include "client/onboard/onboard_runtime.hpp"
 #include "client/onboard/recorded_pass_source.hpp"
+#include "client/onboard/service_recording.hpp"
+#include "shared/systemd/notifier.hpp"
 #include "shared/core/clocks.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/dds/dds_profile.hpp"
@@ -28,16 +33,28 @@ std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop.store(true); }
 
 struct Options {
-  std::string pass_dir, out = "client.tum", log_path, profile, boat_id = "boat-1", tile_dir;
-  int domain = 0;
-  double wait_server_s = 0.0;
+  std::string pass_dir, config, out, log_path, profile, boat_id = "boat-1", tile_dir, nmea_udp, write_config;
+  int domain = 0, port_offset = 0;
+  std::string gpsd_port = "2947";
+  double wait_server_s = 0.0, duration_s = 0.0;
   bool quiet = false;
   rivermap::onboard::RecordedPassSettings replay;
   rivermap::onboard::RuntimeConfig runtime;
 };
 
 void addOptions(CLI::App& app, Options& o) {
-  app.add_option("pass", o.pass_dir, "dataset pass folder (PCD sweeps or captures)")->required();
+  auto* pass = app.add_option("pass", o.pass_dir, "replay this dataset pass folder (PCD sweeps or captures)");
+  auto* config = app.add_option("--config", o.config, "live: the boat's configuration (YAML, docs/live-boat.md); the\n"
+                                                      "sensors are read as they stream")->check(CLI::ExistingFile);
+  pass->excludes(config);
+  app.add_option("--duration", o.duration_s, "stop after this many seconds (0: at the pass's end, or never live)");
+  app.add_option("--nmea-udp", o.nmea_udp, "also send the fused pose as NMEA (GGA, RMC, HDT) to IPV4:PORT");
+  app.add_option("--write-config", o.write_config,
+                 "with a pass: write the configuration of the boat that made it (mountings, map frame, water level,\n"
+                 "its LiDARs on their capture ports + --port-offset, GNSS from gpsd on --gpsd-port) and exit; a live\n"
+                 "client with it runs as that boat when rivermap-replay plays the pass")->needs(pass);
+  app.add_option("--port-offset", o.port_offset, "--write-config: added to the LiDARs' ports")->capture_default_str();
+  app.add_option("--gpsd-port", o.gpsd_port, "--write-config: gpsd's port on 127.0.0.1")->capture_default_str();
   app.add_option("--boat-id", o.boat_id, "this boat's id (the key of its DDS samples)")->capture_default_str();
   app.add_option("--dds-profile", o.profile, "Cyclone DDS profile (deploy/dds/*.xml)");
   app.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
@@ -53,7 +70,8 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--tiles", o.tile_dir, "local tile cache folder: fetch the map tiles around the boat into it");
   app.add_option("--tile-radius", o.runtime.tile_radius_m, "radius of the tiles fetched around the boat [m]")->capture_default_str();
   app.add_option("--wait-server", o.wait_server_s, "wait up to this long for the server's status before sailing [s]");
-  app.add_option("-o,--out", o.out, "TUM trajectory of the boat (beside it: <out>.sweeps.csv)")->capture_default_str();
+  app.add_option("-o,--out", o.out, "TUM trajectory of the boat (beside it: <out>.sweeps.csv); replay default client.tum,\n"
+                                    "live default the configuration's recording.trajectory_log");
   app.add_option("--log", o.log_path, "CSV of the corrections (default: <out>.corrections.csv)");
   app.add_flag("-q,--quiet", o.quiet, "no progress on stderr");
 }
@@ -72,6 +90,14 @@ void waitForServer(rivermap::link::ShoreLink& link, const Options& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   if (link.secondsSinceServerStatus() < 0.0 && !o.quiet)
     std::fprintf(stderr, "rivermap-client %s: no server within %.0f s, sailing on without it\n", o.boat_id.c_str(), o.wait_server_s);
+}
+
+void printSensors(const Options& o, const rivermap::onboard::SensorHealth& h) {
+  for (const auto& l : h.lidars)
+    std::printf("boat %s: %s %zu sweeps (%zu dropped), %zu packets (%zu lost, %zu out of order), clock %s, %zu jumps\n",
+                o.boat_id.c_str(), l.lidar.c_str(), l.sweeps, l.sweeps_dropped, l.packets, l.packets_lost, l.packets_reordered,
+                l.pps_locked ? "PPS-locked" : "host", l.clock_jumps);
+  std::printf("boat %s: GNSS %zu epochs from %s\n", o.boat_id.c_str(), h.gnss.epochs, h.gnss.source.c_str());
 }
 
 void printSummary(const Options& o, const rivermap::onboard::RuntimeStats& s, const rivermap::link::TileCache* tiles) {
@@ -97,35 +123,137 @@ void printSummary(const Options& o, const rivermap::onboard::RuntimeStats& s, co
                 tiles->stats().up_to_date_replies);
 }
 
-int run(const Options& o) {
+// The loop both sources share: events into the runtime, the runtime's tick, systemd told it is alive.
+void sail(rivermap::onboard::SensorSource& source, rivermap::onboard::OnboardRuntime& boat, const Options& o) {
+  rivermap::systemd::Notifier systemd;
+  systemd.ready("sailing");
+  const double until_s = o.duration_s > 0.0 ? rivermap::steadySeconds() + o.duration_s : 1e300;
+  rivermap::onboard::SensorEvent event;
+  std::size_t reported = 0;
+  auto logged_mode = boat.mode();
+  std::uint32_t logged_faults = 0;
+  while (!g_stop.load() && !source.finished() && rivermap::steadySeconds() < until_s) {
+    if (source.next(event, 0.05)) boat.handle(event);
+    boat.tick(source.health());
+    systemd.alive(rivermap::steadySeconds());
+    // Every change of mode or faults: a journal line, and the status line `systemctl status` shows.
+    if (boat.mode() != logged_mode || boat.faults() != logged_faults) {
+      logged_mode = boat.mode(), logged_faults = boat.faults();
+      const std::string state = std::string(rivermap::onboard::toString(logged_mode)) + ", faults " +
+                                rivermap::onboard::faultNames(logged_faults);
+      std::fprintf(stderr, "rivermap-client %s: %s (sweep %zu)\n", o.boat_id.c_str(), state.c_str(), boat.stats().sweeps);
+      systemd.status(state);
+    }
+    if (!o.quiet && boat.stats().sweeps >= reported + 500) {
+      reported = boat.stats().sweeps;
+      std::fprintf(stderr, "rivermap-client %s: sweep %zu, %s, %zu uploads, %zu corrections applied\n", o.boat_id.c_str(),
+                   boat.stats().sweeps, rivermap::onboard::toString(boat.mode()), boat.stats().uploads_sent, boat.stats().applied);
+    }
+  }
+  systemd.stopping();
+  boat.drain(2.0);  // corrections still in flight are part of the log
+}
+
+rivermap::link::ShoreLinkConfig linkConfig(const std::string& boat_id, int domain, const std::string& profile) {
+  rivermap::link::ShoreLinkConfig link;
+  link.boat_id = boat_id;
+  link.domain_id = static_cast<dds_domainid_t>(domain);
+  if (!profile.empty()) link.dds_profile_xml = rivermap::dds::loadProfile(profile);
+  return link;
+}
+
+std::vector<rivermap::onboard::PoseOutput*> outputs(rivermap::onboard::DdsPoseOutput& dds,
+                                                    std::unique_ptr<rivermap::onboard::NmeaPoseOutput>& nmea) {
+  std::vector<rivermap::onboard::PoseOutput*> all{&dds};
+  if (nmea) all.push_back(nmea.get());
+  return all;
+}
+
+int writeConfig(const Options& o) {
+  const auto pass = rivermap::dataset::PassDataset::open(o.pass_dir);
+  rivermap::onboard::BoatConfig config = rivermap::onboard::boatConfigOf(pass, o.replay.lidar, o.port_offset);
+  config.boat_id = o.boat_id;
+  config.gnss.gpsd.port = o.gpsd_port;
+  config.dds_domain = o.domain;
+  config.upload_every = o.runtime.upload_every;
+  if (!o.profile.empty()) config.dds_profile = o.profile;
+  if (!o.tile_dir.empty()) config.tile_cache = o.tile_dir;
+  rivermap::onboard::writeBoatConfig(o.write_config, config);
+  std::printf("wrote %s: boat %s, %zu LiDARs (odometry %s on port %d), GNSS from gpsd 127.0.0.1:%s\n", o.write_config.c_str(),
+              config.boat_id.c_str(), config.lidars.size(), config.odometryLidar().name.c_str(), config.odometryLidar().data_port,
+              o.gpsd_port.c_str());
+  return 0;
+}
+
+rivermap::onboard::NmeaOutputSettings nmeaSettingsOf(const std::string& udp) {
+  rivermap::onboard::NmeaOutputSettings settings;
+  settings.udp = udp;
+  return settings;
+}
+
+int runRecorded(const Options& o) {
   const auto pass = rivermap::dataset::PassDataset::open(o.pass_dir);
   rivermap::onboard::RuntimeConfig runtime = o.runtime;
   runtime.localizer.pass.lidar = o.replay.lidar;
-  rivermap::link::ShoreLinkConfig link_config;
-  link_config.boat_id = o.boat_id;
-  link_config.domain_id = static_cast<dds_domainid_t>(o.domain);
-  if (!o.profile.empty()) link_config.dds_profile_xml = rivermap::dds::loadProfile(o.profile);
-  rivermap::link::ShoreLink link(link_config);
+  rivermap::link::ShoreLink link(linkConfig(o.boat_id, o.domain, o.profile));
   std::unique_ptr<rivermap::link::TileCache> tiles;
   if (!o.tile_dir.empty()) tiles = std::make_unique<rivermap::link::TileCache>(o.tile_dir);
-  rivermap::onboard::RunLogs logs(o.out, o.log_path);
+  rivermap::onboard::RunLogs logs(o.out.empty() ? "client.tum" : o.out, o.log_path);
   rivermap::onboard::DdsPoseOutput dds_pose(link);
+  std::unique_ptr<rivermap::onboard::NmeaPoseOutput> nmea;
+  if (!o.nmea_udp.empty()) nmea = std::make_unique<rivermap::onboard::NmeaPoseOutput>(nmeaSettingsOf(o.nmea_udp), pass.manifest().projection);
   rivermap::onboard::OnboardRuntime boat(rivermap::pipeline::boatSetupOf(pass, o.replay.lidar), pass.manifest().projection,
-                                         runtime, &link, tiles.get(), &logs, {&dds_pose});
+                                         runtime, &link, tiles.get(), &logs, outputs(dds_pose, nmea));
   waitForServer(link, o);
   rivermap::onboard::RecordedPassSource source(pass, o.replay);
-  rivermap::onboard::SensorEvent event;
-  while (!g_stop.load() && !source.finished()) {
-    if (source.next(event, 0.05)) boat.handle(event);
-    boat.tick(source.health());
-    if (!o.quiet && std::holds_alternative<rivermap::onboard::LidarSweep>(event) && boat.stats().sweeps % 500 == 1)
-      std::fprintf(stderr, "rivermap-client %s: sweep %zu, %zu uploads, %zu corrections applied\n", o.boat_id.c_str(),
-                   boat.stats().sweeps, boat.stats().uploads_sent, boat.stats().applied);
-  }
-  boat.drain(2.0);  // corrections still in flight are part of the log
+  sail(source, boat, o);
   logs.close();
   printSummary(o, boat.stats(), tiles.get());
   return g_stop.load() ? 130 : 0;
+}
+
+int runLive(Options o) {
+  const rivermap::onboard::BoatConfig config = rivermap::onboard::readBoatConfig(o.config);
+  o.boat_id = config.boat_id;
+  rivermap::onboard::RuntimeConfig runtime = o.runtime;
+  runtime.localizer.pass.lidar = config.odometryLidar().name;
+  runtime.upload_every = config.upload_every;
+  runtime.tile_radius_m = config.tile_radius_m;
+  rivermap::link::ShoreLink link(linkConfig(config.boat_id, config.dds_domain, config.dds_profile.string()));
+  std::unique_ptr<rivermap::link::TileCache> tiles;
+  if (!config.tile_cache.empty()) tiles = std::make_unique<rivermap::link::TileCache>(config.tile_cache);
+  const std::string out = !o.out.empty() ? o.out : config.trajectory_log.string();
+  std::unique_ptr<rivermap::onboard::RunLogs> logs;
+  if (!out.empty()) logs = std::make_unique<rivermap::onboard::RunLogs>(out, o.log_path);
+  rivermap::onboard::DdsPoseOutput dds_pose(link);
+  rivermap::onboard::NmeaOutputSettings nmea_settings = config.nmea_output;
+  if (!o.nmea_udp.empty()) nmea_settings.udp = o.nmea_udp;
+  std::unique_ptr<rivermap::onboard::NmeaPoseOutput> nmea;
+  if (!nmea_settings.udp.empty() || !nmea_settings.serial.empty())
+    nmea = std::make_unique<rivermap::onboard::NmeaPoseOutput>(nmea_settings, config.projection);
+  rivermap::onboard::OnboardRuntime boat(rivermap::onboard::boatSetupOf(config), config.projection, runtime, &link, tiles.get(),
+                                         logs.get(), outputs(dds_pose, nmea));
+  rivermap::onboard::LiveSettings live = rivermap::onboard::liveSettingsOf(config);
+  std::unique_ptr<rivermap::onboard::ServiceRecording> recording;
+  if (!config.recording_folder.empty()) {
+    rivermap::recording::RecorderSettings settings;
+    settings.folder = config.recording_folder;
+    settings.budget_bytes = static_cast<std::uint64_t>(config.recording_budget_gb * (1ull << 30));
+    settings.rotate_after_s = config.recording_rotate_s;
+    recording = std::make_unique<rivermap::onboard::ServiceRecording>(settings);
+    live.packet_tap = recording->packetTap();
+    live.epoch_tap = recording->epochTap();
+  }
+  rivermap::onboard::LiveSensorSource source(live, [&](const std::string& message) {
+    std::fprintf(stderr, "rivermap-client %s: %s\n", config.boat_id.c_str(), message.c_str());
+  });
+  waitForServer(link, o);
+  sail(source, boat, o);
+  if (recording) recording->close();
+  if (logs) logs->close();
+  printSensors(o, source.health());
+  printSummary(o, boat.stats(), tiles.get());
+  return 0;  // stopped by SIGTERM / SIGINT or --duration: a service's normal end
 }
 
 }  // namespace
@@ -134,9 +262,10 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);  // sweep buffers stay in the heap between frames
   mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
   CLI::App app{
-      "rivermap-client: the onboard client (docs/live-boat.md). On a recorded pass (docs/dataset-format.md) it replays\n"
-      "the sweeps and GNSS epochs as the boat received them, at sensor rate (--rate 1) or faster (--rate 0: as fast as\n"
-      "the odometry runs); the localization is strictly causal. It runs the GNSS/SLAM odometry, publishes the fused\n"
+      "rivermap-client: the onboard client (docs/live-boat.md). Live (--config BOAT.yaml) it reads the boat's Velodynes\n"
+      "over UDP and its GNSS from gpsd or a serial port as they stream; on a recorded pass (docs/dataset-format.md) it\n"
+      "replays the sweeps and GNSS epochs as the boat received them, at sensor rate (--rate 1) or faster (--rate 0: as\n"
+      "fast as the odometry runs). The same runtime either way, strictly causal. It runs the GNSS/SLAM odometry, publishes the fused\n"
       "pose (rivermap/boat_pose) and its status, and every --every sweeps uploads the downsampled sweep with its prior\n"
       "pose to rivermap-server over DDS (docs/dds-topics.md). Corrections are applied by their scan time (delay\n"
       "compensation); one that disagrees with the boat's own estimate beyond both covariances is refused. Without a\n"
@@ -148,8 +277,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGTERM, onSignal);
   std::signal(SIGINT, onSignal);
+  if (options.pass_dir.empty() && options.config.empty()) {
+    std::fprintf(stderr, "rivermap-client: give a pass folder to replay, or --config BOAT.yaml for live sensors (see --help)\n");
+    return 2;
+  }
   try {
-    return run(options);
+    if (!options.write_config.empty()) return writeConfig(options);
+    return options.config.empty() ? runRecorded(options) : runLive(options);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "rivermap-client: %s\n", error.what());
     return 1;

@@ -1,7 +1,10 @@
 #include "client/replay/replay_session.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <memory>
 
+#include "client/replay/looped_stream.hpp"
 #include "client/replay/nmea_stream.hpp"
 #include "client/replay/udp_sink.hpp"
 #include "shared/core/input_error.hpp"
@@ -47,18 +50,34 @@ ReplaySession::ReplaySession(const ReplayConfig& config) {
   if (lidars.empty() && !gnss_sink)
     throw InputError("nothing to play: give a pass folder, --lidar, or --nmea with --nmea-pty / --nmea-udp");
   std::vector<PlayedStream> streams;
-  addLidars(std::move(lidars), config, streams);
+  std::vector<LoopedStream::Opener> openers;
+  addLidars(std::move(lidars), config, streams, openers);
   if (gnss_sink)
-    addGnss(log, config, streams);
+    addGnss(log, config, streams, openers);
   else if (!log.empty())
     plan_.push_back(kGnssStreamName + ": " + log.string() + " not played (no --nmea-pty or --nmea-udp)");
+  openStreams(config.loops, streams, openers);
   player_ = std::make_unique<StreamPlayer>(std::move(streams), config.play, config.faults);
 }
 
 ReplaySession::~ReplaySession() = default;
 
+// Once, or --loops times on a clock that runs on (every stream moved by the same period: they stay in step).
+void ReplaySession::openStreams(std::size_t loops, std::vector<PlayedStream>& streams,
+                                const std::vector<LoopedStream::Opener>& openers) {
+  if (loops <= 1) {
+    for (std::size_t i = 0; i < streams.size(); ++i) streams[i].stream = openers[i]();
+    return;
+  }
+  const double period_s = loopPeriod_s(openers, kLoopGap_s);
+  for (std::size_t i = 0; i < streams.size(); ++i) streams[i].stream = std::make_unique<LoopedStream>(openers[i], loops, period_s);
+  char line[128];
+  std::snprintf(line, sizeof line, "every stream %zu times, each loop %.0f s after the last", loops, period_s);
+  plan_.push_back(line);
+}
+
 void ReplaySession::addLidars(std::vector<LidarSource> lidars, const ReplayConfig& config,
-                              std::vector<PlayedStream>& streams) {
+                              std::vector<PlayedStream>& streams, std::vector<LoopedStream::Opener>& openers) {
   for (auto& lidar : lidars) {
     UdpSinkSettings udp;
     udp.host = config.host;
@@ -66,15 +85,20 @@ void ReplaySession::addLidars(std::vector<LidarSource> lidars, const ReplayConfi
     sinks_.push_back(std::make_unique<UdpSink>(udp));
     const std::string file = lidar.capture.file.string();
     plan_.push_back(lidar.name + ": " + file + " -> " + sinks_.back()->describe() + " (data/position)");
-    streams.push_back(
-        {lidar.name, file, std::make_unique<CaptureStream>(std::move(lidar.capture)), {sinks_.back().get()}});
+    openers.push_back([capture = lidar.capture] { return std::make_unique<CaptureStream>(capture); });
+    streams.push_back({lidar.name, file, nullptr, {sinks_.back().get()}});
   }
 }
 
 void ReplaySession::addGnss(const std::filesystem::path& log, const ReplayConfig& config,
-                            std::vector<PlayedStream>& streams) {
+                            std::vector<PlayedStream>& streams, std::vector<LoopedStream::Opener>& openers) {
   if (log.empty()) throw InputError("--nmea-pty / --nmea-udp: no NMEA log to play (give a pass folder or --nmea)");
-  PlayedStream gnss{kGnssStreamName, log.string(), std::make_unique<NmeaStream>(log), {}};
+  auto first = std::make_shared<std::unique_ptr<NmeaStream>>(std::make_unique<NmeaStream>(log));  // read (and checked) now
+  openers.push_back([log, first]() -> std::unique_ptr<MessageStream> {
+    if (*first) return std::move(*first);
+    return std::make_unique<NmeaStream>(log);
+  });
+  PlayedStream gnss{kGnssStreamName, log.string(), nullptr, {}};
   if (!config.nmea_pty.empty()) {
     auto pty = std::make_unique<PtySink>(config.nmea_pty);
     pty_ = pty.get();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "client/replay/fault_settings.hpp"
+#include "client/replay/looped_stream.hpp"
 #include "client/replay/pty_sink.hpp"
 #include "client/replay/replay_options.hpp"
 #include "client/replay/replay_sources.hpp"
@@ -28,6 +29,7 @@ struct ReplayConfig {
   std::optional<HostPort> nmea_udp;      ///< UDP destination of the NMEA lines
   PlaySettings play;
   FaultSettings faults;
+  std::size_t loops = 1;                 ///< play everything this many times on a clock that runs on
 };
 
 class ReplaySession {
@@ -44,8 +46,13 @@ class ReplaySession {
   const PtySink* pty() const { return pty_; }
 
  private:
-  void addLidars(std::vector<LidarSource> lidars, const ReplayConfig& config, std::vector<PlayedStream>& streams);
-  void addGnss(const std::filesystem::path& log, const ReplayConfig& config, std::vector<PlayedStream>& streams);
+  /// Between a loop's last message and the next loop's first (then rounded up to a whole second) [s].
+  static constexpr double kLoopGap_s = 0.2;
+  void addLidars(std::vector<LidarSource> lidars, const ReplayConfig& config, std::vector<PlayedStream>& streams,
+                 std::vector<LoopedStream::Opener>& openers);
+  void addGnss(const std::filesystem::path& log, const ReplayConfig& config, std::vector<PlayedStream>& streams,
+               std::vector<LoopedStream::Opener>& openers);
+  void openStreams(std::size_t loops, std::vector<PlayedStream>& streams, const std::vector<LoopedStream::Opener>& openers);
 
   std::vector<std::unique_ptr<MessageSink>> sinks_;  ///< before player_: destroyed after it
   PtySink* pty_ = nullptr;

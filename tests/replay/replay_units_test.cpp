@@ -9,12 +9,15 @@
 
 #include "client/replay/capture_stream.hpp"
 #include "client/replay/fault_filter.hpp"
+#include "client/replay/looped_stream.hpp"
+#include "client/replay/nmea_time_shift.hpp"
 #include "client/replay/nmea_line_stamps.hpp"
 #include "client/replay/replay_options.hpp"
 #include "client/replay/replay_sources.hpp"
 #include "client/replay/stream_player.hpp"
 #include "shared/nmea/nmea_log.hpp"
 #include "shared/nmea/nmea_sentence.hpp"
+#include "shared/velodyne/velodyne_packet.hpp"
 #include "tests/replay/replay_test_support.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -289,6 +292,84 @@ TEST(replay_Player, StopEndsALongWaitAtOnce) {
   EXPECT_TRUE(report.interrupted);
   EXPECT_EQ(sink.sent.size(), 1u);
   EXPECT_LT(monotonicNow_s() - started_s, 0.2 + Pacer::kSlice_s + 0.05);
+}
+
+// --- --loops: the NMEA time shift and the looped stream ---------------------------------------------------
+
+TEST(replay_NmeaTimeShift, TimeAndDateMoveWithTheirDigitsAndANewChecksum) {
+  const std::string rmc = nmea::withChecksum("GNRMC,235959.80,A,3541.0400,N,13946.4400,E,2.0,90.0,311226,,,R");
+  const std::string shifted = shiftNmeaTime(rmc + "\r\n", 0.4);
+  EXPECT_EQ(shifted, nmea::withChecksum("GNRMC,000000.20,A,3541.0400,N,13946.4400,E,2.0,90.0,010127,,,R") + "\r\n");
+  const std::string gga = nmea::withChecksum("GNGGA,120000.00,3541.0400,N,13946.4400,E,4,12,0.8,1.3,M,36.7,M,1.0,0001");
+  EXPECT_EQ(shiftNmeaTime(gga, 161.0), nmea::withChecksum("GNGGA,120241.00,3541.0400,N,13946.4400,E,4,12,0.8,1.3,M,36.7,M,1.0,0001"));
+  EXPECT_EQ(shiftNmeaTime(nmea::withChecksum("GPGST,010203,0.5,,,,0.01,0.01,0.02"), 3600.0 * 23),
+            nmea::withChecksum("GPGST,000203,0.5,,,,0.01,0.01,0.02")) << "no date: the time of day wraps";
+  // Not moved: sentences without a time, a bad checksum, an empty time field.
+  const std::string hdt = nmea::withChecksum("GNHDT,90.0,T");
+  EXPECT_EQ(shiftNmeaTime(hdt, 10.0), hdt);
+  EXPECT_EQ(shiftNmeaTime("$GNGGA,120000.00,,,,,0,0,,,,,,,*00", 10.0), "$GNGGA,120000.00,,,,,0,0,,,,,,,*00");
+  const std::string empty_time = nmea::withChecksum("GNGGA,,,,,,0,0,,,,,,,");
+  EXPECT_EQ(shiftNmeaTime(empty_time, 10.0), empty_time);
+}
+
+/// One data packet, one position packet (echoing `rmc`), one NMEA line at 100.0, 100.1, 100.2 s.
+class ThreeMessages : public MessageStream {
+ public:
+  explicit ThreeMessages(std::uint32_t data_stamp_us) {
+    velodyne::DataPacket data;
+    data.stamp_us_past_hour = data_stamp_us;
+    velodyne::encodeDataPacket(data, data_.data());
+    velodyne::PositionPacket position;
+    position.stamp_us_past_hour = data_stamp_us + 100000;
+    position.pps = velodyne::PpsStatus::kLocked;
+    position.nmea = nmea::withChecksum("GPRMC,010000.00,A,3541.0400,N,13946.4400,E,2.0,90.0,311226,,,A");
+    velodyne::encodePositionPacket(position, position_.data());
+    line_ = nmea::withChecksum("GNGGA,010000.20,3541.0400,N,13946.4400,E,4,12,0.8,1.3,M,36.7,M,1.0,0001") + "\r\n";
+  }
+  bool next(TimedMessage& out) override {
+    if (next_ == 3) return false;
+    out.stamp_s = 100.0 + 0.1 * next_;
+    out.kind = next_ == 0 ? MessageKind::kLidarData : next_ == 1 ? MessageKind::kLidarPosition : MessageKind::kNmeaLine;
+    out.data = next_ == 0 ? data_.data() : next_ == 1 ? position_.data() : reinterpret_cast<std::uint8_t*>(line_.data());
+    out.size = next_ == 0 ? data_.size() : next_ == 1 ? position_.size() : line_.size();
+    ++next_;
+    return true;
+  }
+
+ private:
+  std::array<std::uint8_t, velodyne::kDataPacketSize> data_{};
+  std::array<std::uint8_t, velodyne::kPositionPacketSize> position_{};
+  std::string line_;
+  int next_ = 0;
+};
+
+TEST(replay_LoopedStream, EachLoopIsOnePeriodLaterInEveryClock) {
+  const std::uint32_t stamp_us = 3599900000u;  // 0.1 s before the hour: the second loop wraps it
+  std::size_t opened = 0;
+  const LoopedStream::Opener open = [&] { return ++opened, std::make_unique<ThreeMessages>(stamp_us); };
+  EXPECT_DOUBLE_EQ(loopPeriod_s({open}, 0.2), 1.0) << "0.2 s of messages and the gap, rounded up to a second";
+  LoopedStream looped(open, 3, 161.0);
+  TimedMessage m;
+  for (int loop = 0; loop < 3; ++loop) {
+    const double shift_s = 161.0 * loop;
+    ASSERT_TRUE(looped.next(m));
+    EXPECT_DOUBLE_EQ(m.stamp_s, 100.0 + shift_s);
+    const auto data = velodyne::parseDataPacket(m.data, m.size);
+    ASSERT_TRUE(data);
+    EXPECT_EQ(data->stamp_us_past_hour, static_cast<std::uint32_t>((stamp_us + static_cast<std::uint64_t>(shift_s * 1e6)) % 3600000000u));
+    ASSERT_TRUE(looped.next(m));
+    const auto position = velodyne::parsePositionPacket(m.data, m.size);
+    ASSERT_TRUE(position);
+    EXPECT_EQ(position->pps, velodyne::PpsStatus::kLocked);
+    EXPECT_TRUE(nmea::hasValidChecksum(position->nmea)) << position->nmea;
+    EXPECT_NE(position->nmea.find(loop == 0 ? "010000.00" : loop == 1 ? "010241.00" : "010522.00"), std::string::npos) << position->nmea;
+    ASSERT_TRUE(looped.next(m));
+    const std::string line(reinterpret_cast<const char*>(m.data), m.size);
+    EXPECT_NE(line.find(loop == 0 ? "010000.20" : loop == 1 ? "010241.20" : "010522.20"), std::string::npos) << line;
+    EXPECT_TRUE(nmea::hasValidChecksum(line)) << line;
+  }
+  EXPECT_FALSE(looped.next(m));
+  EXPECT_EQ(opened, 1u + 3u) << "once for the period, once per loop";
 }
 
 }  // namespace

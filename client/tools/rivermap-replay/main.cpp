@@ -31,7 +31,8 @@ the monotonic clock, at --rate times real time.
 
 Times: stream time is the recordings' own (UTC for a pass); playback time 0 is the earliest first stamp of all
 streams plus --from. --duration, --lidar-silence, --gnss-silence and --clock-jump are in playback seconds.
-Faults are drawn from --seed: the same seed gives the same faults.
+Faults are drawn from --seed: the same seed gives the same faults. --loops N plays the streams N times, each
+loop one span later (soak runs of a live client: an hour from a short pass).
 
 Exit: 0 when everything was sent, 1 bad input, 2 some datagrams or lines could not be sent, 3 stopped by
 SIGINT / SIGTERM (the summary is printed and the pty symlink removed in every case).
@@ -40,6 +41,7 @@ Examples:
   rivermap-replay out/tiny/survey --nmea-pty /tmp/gnss0 --start-after 2
   rivermap-replay out/tiny/survey --port-offset 10 --drop 0.05 --lidar-silence vlp16:30:35 --seed 3
   rivermap-replay --lidar vlp16=vlp16.pcap:2368 --rate 0.5
+  rivermap-replay out/tiny/survey --nmea-pty /tmp/gnss0 --loops 23
 )";
 
 std::atomic<bool> g_stop{false};
@@ -74,6 +76,10 @@ void addOptions(CLI::App& app, ReplayConfig& c, Specs& s) {
   app.add_option("--start-after", c.play.start_after_s, "wait this long before sending, for the client to come up [s]");
   app.add_option("--from", c.play.from_s, "skip the first seconds of stream time [s]");
   app.add_option("--duration", c.play.duration_s, "stop after this much stream time [s]");
+  app.add_option("--loops", c.loops,
+                 "play everything N times back to back on a clock that runs on (packet stamps and NMEA times moved; "
+                 "the boat jumps back to the start)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--align-starts", c.play.align_starts, "start every stream at once (recordings on unrelated clocks)");
   app.add_option("--seed", c.faults.seed, "seed of the random faults")->capture_default_str();
   app.add_option("--drop", c.faults.drop_fraction, "drop this fraction of LiDAR data packets at random [0..1]");

@@ -33,3 +33,15 @@ rivermap_program(bench_relocalization SOURCES bench_relocalization.cpp
 rivermap_program(bench_service SOURCES bench_service.cpp DEPS rivermap::dds rivermap::dataset CLI11::CLI11)
 target_compile_definitions(bench_service PRIVATE RIVERMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RIVERMAP_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 add_dependencies(bench_service rivermap-server)
+
+# The live path at sensor rate against the recorded-pass source on the same pass (latency, CPU per sweep,
+# dropped sweeps), and its resident memory over 36,000 sweeps (an hour: run by hand), e.g.
+#   build/bin/bench_live --pass build/tests/onboard/tiny_capture/survey
+rivermap_program(bench_live SOURCES bench_live.cpp DEPS rivermap::onboard CLI11::CLI11)
+target_compile_definitions(bench_live PRIVATE RIVERMAP_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+add_dependencies(bench_live rivermap-replay)
+# Smoke run on 3 s of the tiny capture (tests/onboard makes it), so the benchmark keeps building and working.
+add_test(NAME onboard_bench_live_smoke
+  COMMAND bench_live --pass "${PROJECT_BINARY_DIR}/tests/onboard/tiny_capture/survey" --seconds 3 --skip-memory --port-offset 420)
+set_tests_properties(onboard_bench_live_smoke PROPERTIES FIXTURES_REQUIRED onboard_tiny RUN_SERIAL TRUE TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "ratio live/recorded")

@@ -1,12 +1,15 @@
 #pragma once
 // A program started by another (rivermap-fleet starts the server and the boats; tests start the real
 // rivermap-server), with extra environment and its output appended to a file; killed and reaped when the
-// owner is done, so that a failing run never leaves a process behind.
+// owner is done, and sent SIGTERM by the kernel when the owner dies without that, so that a failing run
+// never leaves a process behind.
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <thread>
@@ -19,8 +22,12 @@ class ChildProcess {
  public:
   ChildProcess(const std::vector<std::string>& argv, const std::vector<std::pair<std::string, std::string>>& env,
                const std::string& output_file = "/dev/null") {
+    const pid_t parent = ::getpid();
+    std::fflush(nullptr);  // or the child would write the parent's unflushed output again
     pid_ = ::fork();
     if (pid_ == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // a parent that dies (a crash, a kill) takes its children with it
+      if (::getppid() != parent) std::_Exit(127);  // it died before that took effect
       for (const auto& [name, value] : env) ::setenv(name.c_str(), value.c_str(), 1);
       if (FILE* out = std::freopen(output_file.c_str(), "a", stdout)) (void)out;
       if (FILE* err = std::freopen(output_file.c_str(), "a", stderr)) (void)err;

@@ -189,7 +189,7 @@ void memoryTable(const rivermap::dataset::PassDataset& pass, const Options& o) {
   LiveRig rig(pass, o, {"--loops", std::to_string(loops)});
   OnboardRuntime boat(rivermap::onboard::boatSetupOf(rig.config()), rig.config().projection, runtimeConfig("vlp32c"), nullptr,
                       nullptr, nullptr, {});
-  std::printf("%8s %8s %8s %9s %8s\n", "sweeps", "placed", "dropped", "RSS[MB]", "mode");
+  std::printf("%8s %8s %8s %8s %9s %8s\n", "sweeps", "placed", "dropped", "epochs", "RSS[MB]", "mode");
   double rss_minute_mb = 0.0;
   std::size_t next_report = 600;
   const auto report = [&] {
@@ -197,7 +197,8 @@ void memoryTable(const rivermap::dataset::PassDataset& pass, const Options& o) {
     if (s.sweeps < next_report) return;
     const double rss_mb = residentMb();
     if (next_report == 600) rss_minute_mb = rss_mb;
-    std::printf("%8zu %8zu %8zu %9.1f %8s\n", s.sweeps, s.placed, dropped(rig.source().health()), rss_mb,
+    const auto health = rig.source().health();
+    std::printf("%8zu %8zu %8zu %8zu %9.1f %8s\n", s.sweeps, s.placed, dropped(health), health.gnss.epochs, rss_mb,
                 rivermap::onboard::toString(boat.mode()));
     std::fflush(stdout);
     next_report = next_report == 600 ? per_loop : next_report + per_loop;

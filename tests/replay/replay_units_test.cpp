@@ -214,6 +214,7 @@ TEST(replay_Player, MergesInTimeOrderWithinTheWindow) {
   play.duration_s = 0.1;
   StreamPlayer player(twoStreams(sink), play, {});
   std::atomic<bool> stop{false};
+  const double before_play_s = monotonicNow_s();  // playback time 0 is no earlier than this
   const auto report = player.play(stop);
   ASSERT_FALSE(sink.sent.empty());
   for (std::size_t i = 1; i < sink.sent.size(); ++i) EXPECT_LT(sink.sent[i - 1].first, sink.sent[i].first);
@@ -223,11 +224,12 @@ TEST(replay_Player, MergesInTimeOrderWithinTheWindow) {
   EXPECT_EQ(report.streams[1].skipped, 3u);       // b: 100.005, .025, .045
   EXPECT_EQ(report.streams[0].sentTotal(), 10u);  // a: 100.05 .. 100.14
   EXPECT_EQ(report.streams[1].sentTotal(), 5u);   // b: 100.065 .. 100.145
-  // Each left at its stamp after the first one's on the monotonic clock: never early, and not much late.
+  // Each left at its playback time (stamp - origin) on the monotonic clock: never before it (counted from
+  // before play() began, which is no later than playback time 0), and not much after it (counted from the
+  // first one's departure: a late first message moves nothing else, the deadlines are absolute).
   for (const auto& [stamp, at] : sink.sent) {
-    const double due_s = stamp - sink.sent.front().first, left_s = at - sink.sent.front().second;
-    EXPECT_GE(left_s, due_s - 1e-4);
-    EXPECT_LT(left_s, due_s + 0.03);
+    EXPECT_GE(at - before_play_s, stamp - 100.048 - 1e-4);
+    EXPECT_LT(at - sink.sent.front().second, stamp - sink.sent.front().first + 0.03);
   }
 }
 

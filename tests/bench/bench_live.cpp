@@ -5,9 +5,9 @@
 //   latency   sweep to pose p50 / p99 / max (live: from the sweep's last packet), CPU per sweep (this
 //             process's user + system time over the sweeps: receivers, decoding, odometry; the replay is
 //             another process), dropped sweeps;
-//   memory    resident set at the start, after the first minute and every loop to --sweeps sweeps (36,000:
-//             an hour at 10 Hz), the pass played again and again by rivermap-replay --loops on a clock that
-//             runs on (the boat jumps back to the start at each loop).
+//   memory    resident set (and the heap in use, mallinfo2) at the start, after the first minute and every
+//             loop to --sweeps sweeps (36,000: an hour at 10 Hz), the pass played again and again by
+//             rivermap-replay --loops on a clock that runs on (the boat jumps back to the start at each loop).
 // Allocator: M_MMAP_THRESHOLD 256 MiB and M_TRIM_THRESHOLD 512 MiB, as rivermap-client sets them.
 //   build/bin/bench_live --pass build/tests/onboard/tiny_capture/survey
 #include <malloc.h>
@@ -63,6 +63,12 @@ double residentMb() {
   for (std::string line; std::getline(status, line);)
     if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
   return 0.0;
+}
+
+/// What the program holds from malloc (in use, not what the allocator keeps for later) [MB].
+double heapInUseMb() {
+  const struct mallinfo2 info = mallinfo2();
+  return static_cast<double>(info.uordblks + info.hblkhd) / (1024.0 * 1024.0);
 }
 
 rivermap::onboard::RuntimeConfig runtimeConfig(const std::string& lidar) {
@@ -189,26 +195,27 @@ void memoryTable(const rivermap::dataset::PassDataset& pass, const Options& o) {
   LiveRig rig(pass, o, {"--loops", std::to_string(loops)});
   OnboardRuntime boat(rivermap::onboard::boatSetupOf(rig.config()), rig.config().projection, runtimeConfig("vlp32c"), nullptr,
                       nullptr, nullptr, {});
-  std::printf("%8s %8s %8s %8s %9s %8s\n", "sweeps", "placed", "dropped", "epochs", "RSS[MB]", "mode");
-  double rss_minute_mb = 0.0;
+  std::printf("%8s %8s %8s %8s %9s %10s %8s\n", "sweeps", "placed", "dropped", "epochs", "RSS[MB]", "heap[MB]", "mode");
+  double rss_minute_mb = 0.0, rss_pass_mb = 0.0;
   std::size_t next_report = 600;
   const auto report = [&] {
     const auto& s = boat.stats();
     if (s.sweeps < next_report) return;
     const double rss_mb = residentMb();
     if (next_report == 600) rss_minute_mb = rss_mb;
+    if (next_report == per_loop) rss_pass_mb = rss_mb;
     const auto health = rig.source().health();
-    std::printf("%8zu %8zu %8zu %8zu %9.1f %8s\n", s.sweeps, s.placed, dropped(health), health.gnss.epochs, rss_mb,
-                rivermap::onboard::toString(boat.mode()));
+    std::printf("%8zu %8zu %8zu %8zu %9.1f %10.1f %8s\n", s.sweeps, s.placed, dropped(health), health.gnss.epochs, rss_mb,
+                heapInUseMb(), rivermap::onboard::toString(boat.mode()));
     std::fflush(stdout);
     next_report = next_report == 600 ? per_loop : next_report + per_loop;
   };
   const PhaseResult r = sail(rig.source(), boat, [&] { return boat.stats().sweeps >= o.sweeps || !rig.replayRunning(); }, report);
   const double rss_end_mb = residentMb();
-  std::printf("RSS before the live path %.1f MB, after the first minute (600 sweeps) %.1f MB, after %zu sweeps %.1f MB: "
-              "growth %+.1f %% since the first minute\n",
-              rss_before_mb, rss_minute_mb, r.sweeps, rss_end_mb,
-              rss_minute_mb > 0.0 ? 100.0 * (rss_end_mb - rss_minute_mb) / rss_minute_mb : 0.0);
+  const auto growth = [&](double from_mb) { return from_mb > 0.0 ? 100.0 * (rss_end_mb - from_mb) / from_mb : 0.0; };
+  std::printf("RSS before the live path %.1f MB; after the first minute (600 sweeps) %.1f MB; after the first pass (%zu) "
+              "%.1f MB; after %zu sweeps %.1f MB: growth %+.1f %% since the first minute, %+.1f %% since the first pass\n",
+              rss_before_mb, rss_minute_mb, per_loop, rss_pass_mb, r.sweeps, rss_end_mb, growth(rss_minute_mb), growth(rss_pass_mb));
   std::printf("sweep to pose p50 %.1f ms, p99 %.1f ms, max %.1f ms; CPU %.2f ms per sweep; %zu dropped; %.0f s\n", r.p50_ms, r.p99_ms,
               r.max_ms, r.cpu_ms_per_sweep, r.dropped, r.wall_s);
 }

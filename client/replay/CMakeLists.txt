@@ -5,6 +5,6 @@
 rivermap_library(replay
   SOURCES capture_stream.cpp nmea_line_stamps.cpp nmea_stream.cpp reordering_stream.cpp fault_settings.cpp
           fault_filter.cpp pacer.cpp stream_player.cpp udp_sink.cpp pty_sink.cpp replay_options.cpp
-          replay_sources.cpp replay_session.cpp replay_report.cpp looped_stream.cpp nmea_time_shift.cpp
+          replay_sources.cpp replay_session.cpp replay_report.cpp looped_stream.cpp nmea_time_shift.cpp packet_stamp.cpp
   PUBLIC_DEPS rivermap::core rivermap::velodyne rivermap::nmea
   PRIVATE_DEPS rivermap::dataset)

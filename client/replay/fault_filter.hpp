@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "client/replay/fault_settings.hpp"
+#include "client/replay/packet_stamp.hpp"
 #include "client/replay/random_fraction.hpp"
 #include "client/replay/timed_message.hpp"
 
@@ -33,8 +34,5 @@ class FaultFilter {
   RandomFraction random_;
   std::size_t clock_jumped_ = 0;
 };
-
-/// `us_past_hour` moved by `jump_s`, wrapping into [0, 3600 s).
-std::uint32_t jumpedStamp_us(std::uint32_t us_past_hour, double jump_s);
 
 }  // namespace rivermap::replay

@@ -5,27 +5,10 @@
 #include <limits>
 
 #include "client/replay/nmea_time_shift.hpp"
+#include "client/replay/packet_stamp.hpp"
 #include "shared/velodyne/velodyne_packet.hpp"
 
 namespace rivermap::replay {
-namespace {
-
-constexpr std::int64_t kHour_us = 3600LL * 1000000LL;
-constexpr std::size_t kDataStampAt = velodyne::kDataPacketSize - 6;  // then the return mode and product bytes
-
-std::uint32_t readLe32(const std::uint8_t* p) {
-  return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 | static_cast<std::uint32_t>(p[2]) << 16 |
-         static_cast<std::uint32_t>(p[3]) << 24;
-}
-void writeLe32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-std::uint32_t shiftedStamp_us(std::uint32_t us_past_hour, double shift_s) {
-  const std::int64_t shift_us = std::llround(shift_s * 1e6) % kHour_us;
-  return static_cast<std::uint32_t>(((static_cast<std::int64_t>(us_past_hour) + shift_us) % kHour_us + kHour_us) % kHour_us);
-}
-
-}  // namespace
 
 LoopedStream::LoopedStream(Opener open, std::size_t loops, double period_s)
     : open_(std::move(open)), loops_(std::max<std::size_t>(1, loops)), period_s_(period_s), stream_(open_()) {}
@@ -49,12 +32,11 @@ void LoopedStream::shift(TimedMessage& message, double shift_s) {
   message.stamp_s += shift_s;
   switch (message.kind) {
     case MessageKind::kLidarData:
-      if (message.size == velodyne::kDataPacketSize)
-        writeLe32(message.data + kDataStampAt, shiftedStamp_us(readLe32(message.data + kDataStampAt), shift_s));
+      moveStamp(message.data, message.size, kDataStampByte, shift_s);
       break;
     case MessageKind::kLidarPosition:
       if (auto position = velodyne::parsePositionPacket(message.data, message.size)) {
-        position->stamp_us_past_hour = shiftedStamp_us(position->stamp_us_past_hour, shift_s);
+        position->stamp_us_past_hour = jumpedStamp_us(position->stamp_us_past_hour, shift_s);
         if (!position->nmea.empty()) position->nmea = shiftNmeaTime(position->nmea, shift_s);
         velodyne::encodePositionPacket(*position, message.data);
       }

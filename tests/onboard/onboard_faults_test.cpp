@@ -189,7 +189,7 @@ TEST_F(onboard_Faults, PacketLossAndReorderingKeepTracking) {
   // Outside the silences every sweep is placed: 3 - 20, 24 - 40, 43 - 53 s at 10 Hz, less the restarts.
   EXPECT_GE(trajectory_.size(), 0.97 * (17 + 16 + 10) * 10);
   const auto report = eval::evaluate(pass_->lidarGroundTruth("vlp32c"), io::readTum(run_ / "boat-1.tum"), pass_->labels());
-  // Measured 2026-12-20: 0.031 m over the run (the same pass without faults: 0.034 m).
+  // Measured 2026-12-20: 0.028 and 0.031 m over the faulted 50 s (rivermap-eval on faults/boat-1.tum).
   EXPECT_LT(report.sections.front().ate.horizontal_m.rmse, 0.05);
 }
 

@@ -85,7 +85,7 @@ TEST(pipeline_online_localizer, WithoutCorrectionsItFollowsTheOfflineGnssSlamOnW
   const double causal_m = rms([&](std::size_t i) { return steps[i].T_map_lidar; });
   const double offline_m = rms([&](std::size_t i) { return reference.trajectory[i].T_map_frame; });
   std::printf("[ online ] causal against offline: mean %.4f m, worst %.4f m over %zu sweeps; against the truth %.4f m "
-              "(offline %.4f m)\n", sum / steps.size(), worst, steps.size(), causal_m, offline_m);
+              "(offline %.4f m)\n", sum / static_cast<double>(steps.size()), worst, steps.size(), causal_m, offline_m);
   EXPECT_LT(sum / static_cast<double>(steps.size()), 0.025);  // measured 0.0185 m
   EXPECT_LT(worst, 0.07);                                     // measured 0.055 m
   EXPECT_LT(causal_m, offline_m + 0.01);

@@ -18,24 +18,16 @@
 #include "client/replay/udp_sink.hpp"
 #include "client/sensors/velodyne_udp_source.hpp"
 #include "shared/dataset/pass_dataset.hpp"
-#include "shared/sim/pass_generator.hpp"
-#include "shared/sim/world_builder.hpp"
-#include "shared/sim/world_json.hpp"
+#include "tests/support/tiny_survey.hpp"
 
 namespace rivermap::replay::test {
 
 /// The first `seconds` of the tiny survey into root/survey, LiDARs as captures (or none at all).
 inline std::filesystem::path generateTinyPass(const std::filesystem::path& root, double seconds, bool capture = true) {
-  std::filesystem::remove_all(root);
-  std::filesystem::create_directories(root);
-  const sim::ScenarioConfig scenario = sim::loadScenario("tiny");
-  const sim::World world = sim::buildWorld(scenario);
-  sim::writeWorldJson(root / "world.json", world, {"survey", "navigation"});
   sim::GenerateOptions options;
-  options.max_duration_s = seconds;
   options.lidar_format = sim::LidarFormat::kCapture;
   options.write_lidar = capture;
-  return sim::generatePass(scenario, world, 0, root, options).folder;
+  return rivermap::test::generateTinySurveyFolder(root, seconds, options);
 }
 
 struct Packet {

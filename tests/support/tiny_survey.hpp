@@ -10,15 +10,20 @@
 
 namespace rivermap::test {
 
-inline dataset::PassDataset generateTinySurvey(const std::filesystem::path& root, double seconds) {
+/// The pass folder; `options` say how (its max_duration_s is set to `seconds`).
+inline std::filesystem::path generateTinySurveyFolder(const std::filesystem::path& root, double seconds,
+                                                      sim::GenerateOptions options = {}) {
   std::filesystem::remove_all(root);
   std::filesystem::create_directories(root);
   const sim::ScenarioConfig scenario = sim::loadScenario("tiny");
   const sim::World world = sim::buildWorld(scenario);
   sim::writeWorldJson(root / "world.json", world, {"survey", "navigation"});
-  sim::GenerateOptions options;
   options.max_duration_s = seconds;
-  return dataset::PassDataset::open(sim::generatePass(scenario, world, 0, root, options).folder);
+  return sim::generatePass(scenario, world, 0, root, options).folder;
+}
+
+inline dataset::PassDataset generateTinySurvey(const std::filesystem::path& root, double seconds) {
+  return dataset::PassDataset::open(generateTinySurveyFolder(root, seconds));
 }
 
 }  // namespace rivermap::test

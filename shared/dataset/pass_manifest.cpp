@@ -83,7 +83,7 @@ void writeManifest(const std::filesystem::path& path, const PassManifest& m) {
       {"gnss", {{"rate_hz", m.gnss.rate_hz}, {"T_body_antenna", transformToJson(m.gnss.T_body_antenna)},
                 {"log", m.gnss.log}, {"ground_truth", m.gnss.ground_truth}}},
       {"body_ground_truth", m.body_ground_truth}, {"labels", m.labels}, {"gnss_truth", m.gnss_truth},
-      {"world", m.world}, {"seed", m.seed}};
+      {"world", m.world}, {"seed", m.seed}, {"world_seed", m.world_seed}};
   io::writeFileAtomically(path, root.dump(2) + "\n");
 }
 
@@ -137,6 +137,7 @@ PassManifest readManifest(const std::filesystem::path& path) {
   m.gnss_truth = value<std::string>(root, "gnss_truth", where);
   m.world = value<std::string>(root, "world", where);
   m.seed = value<unsigned>(root, "seed", where);
+  m.world_seed = root.contains("world_seed") ? value<unsigned>(root, "world_seed", where) : m.seed;
   return m;
 }
 

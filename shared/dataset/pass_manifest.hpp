@@ -49,7 +49,8 @@ struct PassManifest {
   std::string labels;             ///< section labels CSV
   std::string gnss_truth;         ///< per-epoch truth CSV of the simulator
   std::string world;              ///< world description JSON (true surfaces)
-  unsigned seed = 0;
+  unsigned seed = 0;        ///< the simulator's sampling seed
+  unsigned world_seed = 0;  ///< the simulator's world seed (older manifests: the sampling seed)
 
   const LidarEntry& lidar(const std::string& name) const;  ///< throws InputError naming the sensor
   /// Lever arm from the antenna to a LiDAR, in the body frame [m].

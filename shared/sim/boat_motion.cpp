@@ -28,13 +28,35 @@ Wave randomWave(std::mt19937_64& rng, double a1, double t1_lo, double t1_hi, dou
           a2 * (0.7 + 0.3 * u(rng)), t2_lo + (t2_hi - t2_lo) * u(rng), 2.0 * M_PI * u(rng)};
 }
 
+/// Roll and pitch from short waves and passing wakes: two sinusoids each, with periods in the pass's range,
+/// under an envelope that swells and fades over about 45 s (wakes come and go).
+struct ShortWaves {
+  Wave roll, pitch;
+  double envelope_period_s = 45.0, envelope_phase = 0.0;
+
+  static ShortWaves draw(std::mt19937_64& rng, const PassConfig& pass) {
+    const Range& T = pass.wave_period_s;
+    ShortWaves w;
+    w.roll = randomWave(rng, 0.8 * pass.wave_roll_deg * kDeg, T[0], T[1], 0.45 * pass.wave_roll_deg * kDeg, T[0], T[1]);
+    w.pitch = randomWave(rng, 0.8 * pass.wave_pitch_deg * kDeg, T[0], T[1], 0.45 * pass.wave_pitch_deg * kDeg, T[0], T[1]);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    w.envelope_period_s = 35.0 + 20.0 * u(rng);
+    w.envelope_phase = 2.0 * M_PI * u(rng);
+    return w;
+  }
+  double envelope(double t) const { return 0.65 + 0.35 * std::sin(2.0 * M_PI * t / envelope_period_s + envelope_phase); }
+};
+
 }  // namespace
 
 double Route::widthAt(double s_m) const {
   if (width_m.empty()) return 0.0;
-  const double step = path.length_m() / static_cast<double>(std::max<size_t>(1, width_m.size() - 1));
-  const size_t i = std::min(width_m.size() - 1, static_cast<size_t>(std::max(0.0, s_m / step)));
-  return width_m[i];
+  if (width_m.size() == 1) return width_m[0];
+  // Interpolated: the wander is a fraction of the width, so a width that stepped would step the boat sideways.
+  const double step = path.length_m() / static_cast<double>(width_m.size() - 1);
+  const double u = std::clamp(s_m / step, 0.0, static_cast<double>(width_m.size() - 1));
+  const size_t i = std::min(width_m.size() - 2, static_cast<size_t>(u));
+  return width_m[i] + (u - static_cast<double>(i)) * (width_m[i + 1] - width_m[i]);
 }
 
 Route buildRoute(const World& world, const PassConfig& pass) {
@@ -139,6 +161,9 @@ BoatTrajectory BoatTrajectory::generate(const Route& route, const PassConfig& pa
   const Wave crab_wave = randomWave(rng, 0.7, 60.0, 120.0, 0.3, 40.0, 60.0);  // in [-1, 1]
   const double crab_mid = 0.5 * (pass.crab_deg[0] + pass.crab_deg[1]) * kDeg;
   const double crab_amp = 0.5 * (pass.crab_deg[1] - pass.crab_deg[0]) * kDeg;
+  // Short waves from a stream of their own, so a pass without them keeps the motion it had before.
+  std::mt19937_64 wave_rng(seed * 0x9E3779B97F4A7C15ull + 3u);
+  const ShortWaves waves = ShortWaves::draw(wave_rng, pass);
 
   const auto body_xy = [&](double at) {
     return Eigen::Vector2d(route.path.pointAt(at) +
@@ -163,8 +188,8 @@ BoatTrajectory BoatTrajectory::generate(const Route& route, const PassConfig& pa
     sample.stamp_s = start_stamp_s + t;
     sample.position_m = Eigen::Vector3d(xy.x(), xy.y(), pass.water_level_m + 0.02 * std::sin(2.0 * M_PI * t / 3.1));
     sample.orientation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                         Eigen::AngleAxisd(pitch(t), Eigen::Vector3d::UnitY()) *
-                         Eigen::AngleAxisd(roll(t), Eigen::Vector3d::UnitX());
+                         Eigen::AngleAxisd(pitch(t) + waves.envelope(t) * waves.pitch(t), Eigen::Vector3d::UnitY()) *
+                         Eigen::AngleAxisd(roll(t) + waves.envelope(t) * waves.roll(t), Eigen::Vector3d::UnitX());
     sample.travelled_m = s;
     sample.speed_mps = v;
     sample.crab_rad = crab_rad;

@@ -1,7 +1,7 @@
 #pragma once
 // The boat's true motion over a pass: along the route at the pass's speeds (from rest or under way) with
-// lateral wander, gentle yaw, a crab angle, roll and pitch within +-3 deg (at most 0.3 deg per 0.2 s), stops
-// and slow turns on the spot. Sampled at 200 Hz and
+// lateral wander, gentle yaw, a crab angle, a slow swell of roll and pitch within +-3 deg (at most 0.3 deg per
+// 0.2 s) and, where configured, short waves and wakes (periods of 2-6 s) on top; stops and slow turns on the spot. Sampled at 200 Hz and
 // interpolated, so every LiDAR firing gets its own pose.
 #include <Eigen/Geometry>
 #include <vector>

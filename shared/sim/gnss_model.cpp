@@ -10,17 +10,22 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kSkyRayLength_m = 400.0;
 
-struct KindSigma {
-  double horizontal_m, vertical_m;
-};
+/// The solution the receiver gets from the sky alone.
+nmea::SolutionKind kindFromSky(const GnssConfig& c, int visible) {
+  if (visible >= c.fix_min_visible) return nmea::SolutionKind::kRtkFixed;
+  if (visible >= c.float_min_visible) return nmea::SolutionKind::kRtkFloat;
+  if (visible >= 6) return nmea::SolutionKind::kDgps;
+  if (visible >= 4) return nmea::SolutionKind::kSingle;
+  return nmea::SolutionKind::kNone;
+}
 
-KindSigma sigmaOf(const GnssConfig& c, nmea::SolutionKind kind) {
-  switch (kind) {
-    case nmea::SolutionKind::kRtkFixed: return {c.fix_sigma_horizontal_m, c.fix_sigma_vertical_m};
-    case nmea::SolutionKind::kRtkFloat: return {c.float_sigma_horizontal_m, c.float_sigma_vertical_m};
-    case nmea::SolutionKind::kSingle: return {2.0 * c.dgps_sigma_horizontal_m, 2.0 * c.dgps_sigma_vertical_m};
-    default: return {c.dgps_sigma_horizontal_m, c.dgps_sigma_vertical_m};
-  }
+/// A receiver switched on with the pass: nothing for the first tenth of `cold_start_s`, a single-point solution
+/// until three tenths, then at best FLOAT until the end of it.
+nmea::SolutionKind capByColdStart(nmea::SolutionKind kind, double since_start_s, double cold_start_s) {
+  if (since_start_s >= cold_start_s || kind == nmea::SolutionKind::kNone) return kind;
+  if (since_start_s < 0.1 * cold_start_s) return nmea::SolutionKind::kNone;
+  if (since_start_s < 0.3 * cold_start_s) return nmea::SolutionKind::kSingle;
+  return kind == nmea::SolutionKind::kRtkFixed ? nmea::SolutionKind::kRtkFloat : kind;
 }
 
 }  // namespace
@@ -53,18 +58,40 @@ int GnssModel::visibleSatellites(const Eigen::Vector3d& p_map) const {
   return visible;
 }
 
+nmea::GnssFix GnssModel::reportedFix(const BoatTrajectory& boat, const GnssEpochTruth& epoch, const GnssEpochError& error) const {
+  nmea::GnssFix fix;
+  fix.stamp_s = epoch.stamp_s;
+  fix.time_of_day_s = std::fmod(epoch.stamp_s, 86400.0);
+  fix.kind = epoch.kind;
+  fix.talker = "GN";
+  if (epoch.kind == nmea::SolutionKind::kNone) return fix;
+  const geo::Geodetic g = projection_.toGeodetic(epoch.p_map_antenna + epoch.error_m);
+  fix.latitude_deg = g.latitude_deg;
+  fix.longitude_deg = g.longitude_deg;
+  fix.geoid_separation_m = projection_.spec().geoid_separation_m;
+  fix.altitude_msl_m = g.height_ellipsoidal_m - fix.geoid_separation_m;
+  fix.satellites_used = epoch.visible_satellites;
+  fix.hdop = 0.5 + 10.0 / epoch.visible_satellites;
+  fix.dgps_age_s = 1.0;
+  fix.sigma_latitude_m = error.reported_scale * error.true_sigma_horizontal_m;
+  fix.sigma_longitude_m = fix.sigma_latitude_m;
+  fix.sigma_altitude_m = error.reported_scale * error.true_sigma_vertical_m;
+  fix.gst_rms_m = 1.2 * fix.sigma_latitude_m;
+  const double measured_at = epoch.stamp_s - config_.time_offset_s;
+  const Eigen::Vector3d v = boat.velocity_mps(measured_at);
+  fix.speed_mps = v.head<2>().norm();
+  const double course_grid = std::atan2(v.x(), v.y());  // clockwise from grid north
+  fix.course_deg = std::fmod((course_grid + projection_.gridConvergence_rad(epoch.p_map_antenna)) / kDeg + 360.0, 360.0);
+  return fix;
+}
+
 void GnssModel::run(const BoatTrajectory& boat, std::vector<nmea::GnssFix>& fixes, std::vector<GnssEpochTruth>& truth) {
   std::mt19937_64 rng(seed_);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  GnssErrors errors(config_, seed_, rng);
   const Eigen::Isometry3d T_body_antenna = config_.T_body_antenna.transform();
   const double dt = 1.0 / config_.rate_hz;
-  const double phi = std::exp(-dt / config_.correlation_time_s);
-  const double drive = std::sqrt(1.0 - phi * phi);
-  Eigen::Vector3d unit_error(normal(rng), normal(rng), normal(rng));  // stationary from the first epoch
-  double good_sky_s = config_.refix_delay_s;                          // converged at the start of the pass
-  double wrong_fix_left_s = 0.0;
-  Eigen::Vector3d wrong_offset = Eigen::Vector3d::Zero();
+  double good_sky_s = config_.refix_delay_s;  // converged at the start of the pass
+  nmea::SolutionKind previous_kind = nmea::SolutionKind::kRtkFixed;
 
   fixes.clear();
   truth.clear();
@@ -72,63 +99,30 @@ void GnssModel::run(const BoatTrajectory& boat, std::vector<nmea::GnssFix>& fixe
   const double first_epoch = std::ceil(boat.startStamp() * config_.rate_hz);
   for (double k = first_epoch; k / config_.rate_hz <= boat.endStamp(); k += 1.0) {
     const double t = k / config_.rate_hz;
-    const Eigen::Isometry3d T_map_body = boat.T_map_body(t);
     GnssEpochTruth epoch;
     epoch.stamp_s = t;
-    epoch.p_map_antenna = T_map_body * T_body_antenna.translation();
+    epoch.p_map_antenna = boat.T_map_body(t) * T_body_antenna.translation();
     epoch.deck_overhead = deckOverhead(epoch.p_map_antenna);
     epoch.visible_satellites = epoch.deck_overhead ? 0 : visibleSatellites(epoch.p_map_antenna);
-    const int n = epoch.visible_satellites;
-    nmea::SolutionKind kind = nmea::SolutionKind::kNone;
-    if (n >= config_.fix_min_visible) kind = nmea::SolutionKind::kRtkFixed;
-    else if (n >= config_.float_min_visible) kind = nmea::SolutionKind::kRtkFloat;
-    else if (n >= 6) kind = nmea::SolutionKind::kDgps;
-    else if (n >= 4) kind = nmea::SolutionKind::kSingle;
+    nmea::SolutionKind kind = kindFromSky(config_, epoch.visible_satellites);
     good_sky_s = kind == nmea::SolutionKind::kRtkFixed ? good_sky_s + dt : 0.0;
     if (kind == nmea::SolutionKind::kRtkFixed && good_sky_s < config_.refix_delay_s) kind = nmea::SolutionKind::kRtkFloat;
+    kind = capByColdStart(kind, t - boat.startStamp(), config_.cold_start_s);
+    const bool refixed = kind == nmea::SolutionKind::kRtkFixed && previous_kind != nmea::SolutionKind::kRtkFixed;
+    previous_kind = kind;
 
-    for (int a = 0; a < 3; ++a) unit_error[a] = phi * unit_error[a] + drive * normal(rng);
-    const KindSigma sigma = sigmaOf(config_, kind);
-    epoch.error_m = Eigen::Vector3d(sigma.horizontal_m * unit_error.x(), sigma.horizontal_m * unit_error.y(),
-                                    sigma.vertical_m * unit_error.z());
-    // Wrong FIX: the ambiguities resolve to the wrong integers, the receiver still says FIX.
-    if (kind == nmea::SolutionKind::kRtkFixed && wrong_fix_left_s <= 0.0 &&
-        unit(rng) < config_.wrong_fix_per_hour * dt / 3600.0) {
-      const double magnitude = config_.wrong_fix_offset_m[0] + unit(rng) * (config_.wrong_fix_offset_m[1] - config_.wrong_fix_offset_m[0]);
-      const double direction = 2.0 * M_PI * unit(rng);
-      wrong_offset = Eigen::Vector3d(magnitude * std::cos(direction), magnitude * std::sin(direction), 0.5 * magnitude);
-      wrong_fix_left_s = config_.wrong_fix_duration_s[0] + unit(rng) * (config_.wrong_fix_duration_s[1] - config_.wrong_fix_duration_s[0]);
-    }
-    if (wrong_fix_left_s > 0.0) {
-      wrong_fix_left_s -= dt;
-      if (kind == nmea::SolutionKind::kRtkFixed) epoch.error_m += wrong_offset, epoch.wrong_fix = true;
-    }
+    const GnssEpochError error =
+        errors.step(kind, multipathExposure(epoch.visible_satellites, config_.satellites), refixed);
+    // A clock offset between the receiver and the LiDARs: the position reported for t is where the antenna
+    // was at t - time_offset_s.
+    const Eigen::Vector3d timing_m =
+        config_.time_offset_s == 0.0 ? Eigen::Vector3d::Zero()
+                                     : Eigen::Vector3d(boat.T_map_body(t - config_.time_offset_s) * T_body_antenna.translation() -
+                                                       epoch.p_map_antenna);
+    epoch.error_m = error.total_m + timing_m;
+    epoch.wrong_fix = error.wrong_fix;
     epoch.kind = kind;
-
-    nmea::GnssFix fix;
-    fix.stamp_s = t;
-    fix.time_of_day_s = std::fmod(t, 86400.0);
-    fix.kind = kind;
-    fix.talker = "GN";
-    if (kind != nmea::SolutionKind::kNone) {
-      const geo::Geodetic g = projection_.toGeodetic(epoch.p_map_antenna + epoch.error_m);
-      fix.latitude_deg = g.latitude_deg;
-      fix.longitude_deg = g.longitude_deg;
-      fix.geoid_separation_m = projection_.spec().geoid_separation_m;
-      fix.altitude_msl_m = g.height_ellipsoidal_m - fix.geoid_separation_m;
-      fix.satellites_used = n;
-      fix.hdop = 0.5 + 10.0 / n;
-      fix.dgps_age_s = 1.0;
-      fix.sigma_latitude_m = sigma.horizontal_m;
-      fix.sigma_longitude_m = sigma.horizontal_m;
-      fix.sigma_altitude_m = sigma.vertical_m;
-      fix.gst_rms_m = 1.2 * sigma.horizontal_m;
-      const Eigen::Vector3d v = boat.velocity_mps(t);
-      fix.speed_mps = v.head<2>().norm();
-      const double course_grid = std::atan2(v.x(), v.y());  // clockwise from grid north
-      fix.course_deg = std::fmod((course_grid + projection_.gridConvergence_rad(epoch.p_map_antenna)) / kDeg + 360.0, 360.0);
-    }
-    fixes.push_back(fix);
+    fixes.push_back(reportedFix(boat, epoch, error));
     truth.push_back(epoch);
   }
 }

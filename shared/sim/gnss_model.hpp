@@ -1,13 +1,15 @@
 #pragma once
 // The GNSS receiver on the boat. The solution kind follows the sky view at the antenna: a deck overhead gives
-// no solution, a strongly blocked sky FLOAT or DGPS, open sky RTK FIX after a re-fix delay; occasional
-// wrong-FIX jumps. Errors are first-order Gauss-Markov processes with the configured sigmas.
+// no solution, a strongly blocked sky FLOAT or DGPS, open sky RTK FIX after a re-fix delay (and, from a cold
+// start, only after cold_start_s). The errors are those of gnss_errors.hpp, plus a receiver-to-LiDAR clock
+// offset (time_offset_s).
 #include <Eigen/Core>
 #include <vector>
 
 #include "shared/geo/map_projection.hpp"
 #include "shared/nmea/gnss_fix.hpp"
 #include "shared/sim/boat_motion.hpp"
+#include "shared/sim/gnss_errors.hpp"
 #include "shared/sim/ray_caster.hpp"
 #include "shared/sim/scenario.hpp"
 
@@ -36,6 +38,8 @@ class GnssModel {
   int visibleSatellites(const Eigen::Vector3d& p_map) const;
 
  private:
+  nmea::GnssFix reportedFix(const BoatTrajectory& boat, const GnssEpochTruth& epoch, const GnssEpochError& error) const;
+
   GnssConfig config_;
   const RayCaster& caster_;
   const geo::MapProjection& projection_;

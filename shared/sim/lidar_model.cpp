@@ -23,9 +23,22 @@ double azimuthStep_deg(const LidarConfig& config) {
 }
 
 LidarModel::LidarModel(const LidarConfig& config, const RayCaster& caster, double water_level_m)
-    : config_(config), caster_(caster), water_level_m_(water_level_m), beams_(velodyneBeams(config.model)),
+    : LidarModel(config, caster, WaterSurface{water_level_m}, config.T_body_sensor.transform()) {}
+
+LidarModel::LidarModel(const LidarConfig& config, const RayCaster& caster, const WaterSurface& water,
+                       const Eigen::Isometry3d& T_body_sensor_true)
+    : config_(config), caster_(caster), water_(water), beams_(velodyneBeams(config.model)),
       steps_(static_cast<std::size_t>(std::lround(360.0 / azimuthStep_deg(config)))),
-      T_body_sensor_(config.T_body_sensor.transform()) {}
+      T_body_sensor_(T_body_sensor_true) {}
+
+double LidarModel::waterReturnProbability(double direction_z) const {
+  if (!water_.returns) return 0.0;
+  if (!config_.water_grazing_falloff) return config_.water_return_probability;
+  // Water sends light back mostly near the vertical: the configured probability holds for rays 30 deg or more
+  // below the horizon and falls with the square of the ray's steepness below that.
+  const double steepness = std::min(1.0, std::abs(direction_z) / 0.5);
+  return config_.water_return_probability * steepness * steepness;
+}
 
 template <typename OnReturn>
 ScanCounts LidarModel::fire(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, OnReturn&& on_return) const {
@@ -52,7 +65,7 @@ ScanCounts LidarModel::fire(const BoatTrajectory& boat, double stamp_s, std::uin
                                      -std::cos(beam.elevation_rad) * std::sin(azimuth), std::sin(beam.elevation_rad));
       const Eigen::Vector3d d_map = T_map_sensor.linear() * d_sensor;
       // Nothing beyond the water surface can be seen: cast only up to it.
-      const double t_water = d_map.z() < 0.0 ? (water_level_m_ - origin.z()) / d_map.z() : -1.0;
+      const double t_water = d_map.z() < 0.0 ? (water_.level_m - origin.z()) / d_map.z() : -1.0;
       const bool reaches_water = t_water > 0.0 && t_water < config_.max_range_m;
       RayHit hit;
       bool solid = caster_.cast(origin, d_map, reaches_water ? t_water : config_.max_range_m, hit);
@@ -61,8 +74,8 @@ ScanCounts LidarModel::fire(const BoatTrajectory& boat, double stamp_s, std::uin
       bool water = false;
       // The water surface swallows the beam unless it is close and lucky.
       if (reaches_water && !solid && t_water < config_.water_return_max_range_m &&
-          unit(rng) < config_.water_return_probability) {
-        range = t_water;
+          unit(rng) < waterReturnProbability(d_map.z())) {
+        range = water_.rangeTo(origin, d_map, t_water, stamp_s + t_step);
         water = true;
         intensity = kWaterIntensity;
       }

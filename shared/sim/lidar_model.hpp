@@ -1,7 +1,7 @@
 #pragma once
 // A spinning Velodyne on the moving boat: each azimuth step fires from the sensor pose at its own time, so
 // the sweep is distorted by the motion as on the real sensor. Range noise, dropout, spikes, mixed pixels at
-// edges, rare water returns near the boat. Points are written in the sensor frame at their firing time.
+// edges, rare water returns near the boat (on waves, fewer at grazing angles). Points are written in the sensor frame at their firing time.
 #include <cstdint>
 #include <vector>
 
@@ -10,6 +10,7 @@
 #include "shared/sim/ray_caster.hpp"
 #include "shared/sim/scenario.hpp"
 #include "shared/sim/velodyne_beams.hpp"
+#include "shared/sim/water_surface.hpp"
 
 namespace rivermap::sim {
 
@@ -30,7 +31,11 @@ double azimuthStep_deg(const LidarConfig& config);
 
 class LidarModel {
  public:
+  /// Fires from the configured mount over flat water, or from `T_body_sensor_true` (where the sensor really
+  /// sits) over `water`.
   LidarModel(const LidarConfig& config, const RayCaster& caster, double water_level_m);
+  LidarModel(const LidarConfig& config, const RayCaster& caster, const WaterSurface& water,
+             const Eigen::Isometry3d& T_body_sensor_true);
 
   /// One sweep starting at `stamp_s`. `cloud` is cleared and refilled (its capacity is reused).
   ScanCounts scan(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, io::LidarCloud& cloud) const;
@@ -46,11 +51,12 @@ class LidarModel {
  private:
   LidarConfig config_;
   const RayCaster& caster_;
-  double water_level_m_;
+  WaterSurface water_;
   std::vector<LaserBeam> beams_;
   std::size_t steps_;
   Eigen::Isometry3d T_body_sensor_;
 
+  double waterReturnProbability(double direction_z) const;
   template <typename OnReturn>
   ScanCounts fire(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, OnReturn&& on_return) const;
 };

@@ -20,6 +20,8 @@
 #include "shared/nmea/nmea_writer.hpp"
 #include "shared/sim/boat_motion.hpp"
 #include "shared/sim/gnss_model.hpp"
+#include "shared/sim/mounting_error.hpp"
+#include "shared/sim/seeds.hpp"
 #include "shared/sim/lidar_model.hpp"
 #include "shared/sim/ray_caster.hpp"
 #include "shared/sim/section_labeler.hpp"
@@ -33,21 +35,6 @@ namespace {
 // A capture's ports: each LiDAR of the boat on its own pair, as installations configure them; the first on the
 // Velodyne defaults, the next two ports up each.
 constexpr int kFirstDataPort = 2368, kFirstPositionPort = 8308;
-
-// Seeds of independent streams (route, GNSS, each sweep) so that the output does not depend on threads.
-std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t x = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull + (a << 6) + (a >> 2));
-  x ^= x >> 31;
-  x *= 0xBF58476D1CE4E5B9ull;
-  return x ^ (x >> 29);
-}
-
-// FNV-1a: a name hash that is the same in every standard library (std::hash is not).
-std::uint64_t stableHash(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
-  return h;
-}
 
 std::string frameFileName(std::size_t index) {
   char name[32];
@@ -246,6 +233,7 @@ PassSummary generatePass(const ScenarioConfig& scenario, const World& world, std
     manifest.water_level_m = pass.water_level_m;
     manifest.projection = scenario.projection;
     manifest.seed = scenario.seed;
+    manifest.world_seed = scenario.worldSeed();
     manifest.world = "../world.json";
     manifest.gnss.rate_hz = scenario.gnss.rate_hz;
     manifest.gnss.T_body_antenna = scenario.gnss.T_body_antenna.transform();
@@ -280,10 +268,12 @@ PassSummary generatePass(const ScenarioConfig& scenario, const World& world, std
       entry.name = lidar.name;
       entry.model = lidar.model;
       entry.rate_hz = lidar.rate_hz;
+      // The manifest holds the mount as configured; the sensor fires, and its ground truth is, from the true one.
       entry.T_body_sensor = lidar.T_body_sensor.transform();
+      const Eigen::Isometry3d T_body_sensor_true = trueMounting(lidar, scenario.seed);
       entry.frames_dir = "lidar/" + lidar.name;
       entry.ground_truth = "ground_truth/T_map_" + lidar.name + ".tum";
-      io::writeTum(dir / entry.ground_truth, sampleTrajectory(boat, stamps, entry.T_body_sensor));
+      io::writeTum(dir / entry.ground_truth, sampleTrajectory(boat, stamps, T_body_sensor_true));
       std::filesystem::create_directories(dir / entry.frames_dir);
       if (options.write_lidar && options.lidar_format == LidarFormat::kCapture) {
         entry.capture = entry.frames_dir + "/capture.pcap";
@@ -294,7 +284,8 @@ PassSummary generatePass(const ScenarioConfig& scenario, const World& world, std
                                            velodyne::nominalCalibration(*velodyne::parseVelodyneModel(lidar.model)));
       }
       if (options.write_lidar) {
-        const LidarModel model(lidar, caster, pass.water_level_m);
+        const WaterSurface water{pass.water_level_m, pass.water_wave_height_m, pass.water_returns};
+        const LidarModel model(lidar, caster, water, T_body_sensor_true);
         const std::uint64_t lidar_seed = mixSeed(pass_seed, stableHash(lidar.name));
         RenderedLidar rendered = options.lidar_format == LidarFormat::kCapture
                                      ? renderCapture(model, boat, stamps, dir / entry.capture, entry, fixes, lidar_seed, options)

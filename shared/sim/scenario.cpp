@@ -8,6 +8,7 @@
 
 #include "shared/core/input_error.hpp"
 #include "shared/geo/projection_json.hpp"
+#include "shared/sim/scenario_profile.hpp"
 #include "shared/io/atomic_file.hpp"
 #include "shared/io/json_file.hpp"
 
@@ -52,6 +53,11 @@ class Fields {
     if (!has(key)) return;
     if (!raw(key).is_number_unsigned()) throw InputError(at(key) + ": expected a non-negative integer");
     out = raw(key).get<unsigned>();
+  }
+  void get(const char* key, long long& out) const {
+    if (!has(key)) return;
+    if (!raw(key).is_number_unsigned()) throw InputError(at(key) + ": expected a non-negative integer");
+    out = raw(key).get<long long>();
   }
   void get(const char* key, bool& out) const {
     if (!has(key)) return;
@@ -193,12 +199,12 @@ RouteLeg parseLeg(const json& j, const std::string& where) {
   return leg;
 }
 
-PassConfig parsePass(const json& j, const std::string& where) {
+PassConfig parsePass(const json& j, const std::string& where, PassConfig p) {
   const Fields f(j, where, {"name", "start_utc", "direction", "route", "water_level_m", "stops", "speed_kn",
                             "start_speed_kn", "rest_s", "acceleration_mps2", "braking_mps2", "crab_deg",
-                            "lateral_wander_fraction", "moored_boats_moved_fraction",
-                            "moored_boats_removed_fraction"});
-  PassConfig p;
+                            "wave_roll_deg", "wave_pitch_deg", "wave_period_s", "water_wave_height_m",
+                            "water_returns", "lateral_wander_fraction",
+                            "moored_boats_moved_fraction", "moored_boats_removed_fraction"});
   f.get("name", p.name);
   f.get("start_utc", p.start_utc);
   f.get("direction", p.direction);
@@ -211,6 +217,13 @@ PassConfig parsePass(const json& j, const std::string& where) {
   f.get("acceleration_mps2", p.acceleration_mps2);
   f.get("braking_mps2", p.braking_mps2);
   f.get("crab_deg", p.crab_deg);
+  f.get("wave_roll_deg", p.wave_roll_deg);
+  f.get("wave_pitch_deg", p.wave_pitch_deg);
+  f.get("wave_period_s", p.wave_period_s);
+  f.get("water_wave_height_m", p.water_wave_height_m);
+  f.get("water_returns", p.water_returns);
+  if (p.water_wave_height_m < 0.0 || p.water_wave_height_m > 2.0)
+    throw InputError(f.at("water_wave_height_m") + ": must be in [0, 2] (a river, not the sea)");
   f.get("lateral_wander_fraction", p.lateral_wander_fraction);
   f.get("moored_boats_moved_fraction", p.moored_boats_moved_fraction);
   f.get("moored_boats_removed_fraction", p.moored_boats_removed_fraction);
@@ -224,6 +237,9 @@ PassConfig parsePass(const json& j, const std::string& where) {
     throw InputError(f.at("rest_s") + ": a rest before leaving needs start_speed_kn 0 (from rest)");
   if (std::max(std::abs(p.crab_deg[0]), std::abs(p.crab_deg[1])) > 30.0)
     throw InputError(f.at("crab_deg") + ": more than 30 deg of crab is not sailing");
+  if (p.wave_roll_deg < 0.0 || p.wave_roll_deg > 15.0 || p.wave_pitch_deg < 0.0 || p.wave_pitch_deg > 15.0)
+    throw InputError(where + ": wave_roll_deg and wave_pitch_deg must be in [0, 15]");
+  requirePositive(p.wave_period_s[0], f.at("wave_period_s"));
   return p;
 }
 
@@ -235,11 +251,11 @@ Extrinsics parseExtrinsics(const json& j, const std::string& where) {
   return e;
 }
 
-LidarConfig parseLidar(const json& j, const std::string& where) {
+LidarConfig parseLidar(const json& j, const std::string& where, LidarConfig l) {
   const Fields f(j, where, {"name", "model", "enabled", "T_body_sensor", "rate_hz", "azimuth_step_deg", "max_range_m",
                             "min_range_m", "range_noise_m", "dropout_fraction", "spike_fraction",
-                            "mixed_pixel_probability", "water_return_probability", "water_return_max_range_m"});
-  LidarConfig l;
+                            "mixed_pixel_probability", "water_return_probability", "water_return_max_range_m",
+                            "water_grazing_falloff", "mounting_error_deg", "mounting_error_m"});
   f.get("name", l.name);
   f.get("model", l.model);
   f.get("enabled", l.enabled);
@@ -254,6 +270,11 @@ LidarConfig parseLidar(const json& j, const std::string& where) {
   f.get("mixed_pixel_probability", l.mixed_pixel_probability);
   f.get("water_return_probability", l.water_return_probability);
   f.get("water_return_max_range_m", l.water_return_max_range_m);
+  f.get("water_grazing_falloff", l.water_grazing_falloff);
+  f.get("mounting_error_deg", l.mounting_error_deg);
+  f.get("mounting_error_m", l.mounting_error_m);
+  if (l.mounting_error_deg < 0.0 || l.mounting_error_deg > 10.0 || l.mounting_error_m < 0.0 || l.mounting_error_m > 1.0)
+    throw InputError(where + ": mounting_error_deg must be in [0, 10] and mounting_error_m in [0, 1]");
   if (l.model != "VLP-32C" && l.model != "VLP-16" && l.model != "HDL-32E")
     throw InputError(f.at("model") + ": unknown model '" + l.model + "' (VLP-32C, VLP-16 or HDL-32E)");
   if (l.name.empty()) throw InputError(f.at("name") + ": required");
@@ -262,13 +283,39 @@ LidarConfig parseLidar(const json& j, const std::string& where) {
   return l;
 }
 
-GnssConfig parseGnss(const json& j, const std::string& where) {
+/// The receiver's behaviour beyond its noise: multipath, the FLOAT bias, wrong re-fixes, the reported sigma,
+/// the clock offset and a cold start.
+void parseGnssBehaviour(const Fields& f, GnssConfig& g) {
+  f.get("multipath_sigma_fix_m", g.multipath_sigma_fix_m);
+  f.get("multipath_sigma_float_m", g.multipath_sigma_float_m);
+  f.get("multipath_sigma_dgps_m", g.multipath_sigma_dgps_m);
+  f.get("multipath_correlation_time_s", g.multipath_correlation_time_s);
+  f.get("float_bias_sigma_m", g.float_bias_sigma_m);
+  f.get("float_bias_correlation_time_s", g.float_bias_correlation_time_s);
+  f.get("wrong_refix_probability", g.wrong_refix_probability);
+  f.get("reported_sigma_scale", g.reported_sigma_scale);
+  f.get("time_offset_s", g.time_offset_s);
+  f.get("cold_start_s", g.cold_start_s);
+  for (const char* key : {"multipath_sigma_fix_m", "multipath_sigma_float_m", "multipath_sigma_dgps_m",
+                          "float_bias_sigma_m", "cold_start_s"})
+    if (f.has(key) && f.raw(key).get<double>() < 0.0) throw InputError(f.at(key) + ": must not be negative");
+  requirePositive(g.multipath_correlation_time_s, f.at("multipath_correlation_time_s"));
+  requirePositive(g.float_bias_correlation_time_s, f.at("float_bias_correlation_time_s"));
+  if (g.wrong_refix_probability < 0.0 || g.wrong_refix_probability > 1.0)
+    throw InputError(f.at("wrong_refix_probability") + ": must be in [0, 1]");
+  requirePositive(g.reported_sigma_scale[0], f.at("reported_sigma_scale"));
+  if (std::abs(g.time_offset_s) > 1.0) throw InputError(f.at("time_offset_s") + ": more than 1 s is not a clock offset");
+}
+
+GnssConfig parseGnss(const json& j, const std::string& where, GnssConfig g) {
   const Fields f(j, where, {"rate_hz", "T_body_antenna", "satellites", "fix_min_visible", "float_min_visible",
                             "fix_sigma_horizontal_m", "fix_sigma_vertical_m", "float_sigma_horizontal_m",
                             "float_sigma_vertical_m", "dgps_sigma_horizontal_m", "dgps_sigma_vertical_m",
                             "correlation_time_s", "refix_delay_s", "wrong_fix_per_hour", "wrong_fix_offset_m",
-                            "wrong_fix_duration_s"});
-  GnssConfig g;
+                            "wrong_fix_duration_s", "multipath_sigma_fix_m", "multipath_sigma_float_m",
+                            "multipath_sigma_dgps_m", "multipath_correlation_time_s", "float_bias_sigma_m",
+                            "float_bias_correlation_time_s", "wrong_refix_probability", "reported_sigma_scale",
+                            "time_offset_s", "cold_start_s"});
   f.get("rate_hz", g.rate_hz);
   if (f.has("T_body_antenna")) g.T_body_antenna = parseExtrinsics(f.raw("T_body_antenna"), f.at("T_body_antenna"));
   f.get("satellites", g.satellites);
@@ -285,6 +332,7 @@ GnssConfig parseGnss(const json& j, const std::string& where) {
   f.get("wrong_fix_per_hour", g.wrong_fix_per_hour);
   f.get("wrong_fix_offset_m", g.wrong_fix_offset_m);
   f.get("wrong_fix_duration_s", g.wrong_fix_duration_s);
+  parseGnssBehaviour(f, g);
   requirePositive(g.rate_hz, f.at("rate_hz"));
   requirePositive(g.correlation_time_s, f.at("correlation_time_s"));
   if (g.float_min_visible < 6 || g.float_min_visible > g.fix_min_visible || g.fix_min_visible > g.satellites)
@@ -305,18 +353,27 @@ Eigen::Isometry3d Extrinsics::transform() const {
   return T;
 }
 
-ScenarioConfig parseScenarioJson(const std::string& text, const std::string& where) {
+ScenarioConfig parseScenarioJson(const std::string& text, const std::string& where, const std::string& profile_override) {
   const json root = io::parseJson(text, where);
-  const Fields f(root, where, {"name", "seed", "projection", "world", "passes", "lidars", "gnss", "description"});
+  const Fields f(root, where, {"name", "seed", "world_seed", "profile", "projection", "world", "passes", "lidars",
+                                "gnss", "description"});
   ScenarioConfig s;
+  f.get("profile", s.profile);
+  if (!profile_override.empty()) s.profile = profile_override;
+  const ScenarioProfile profile = scenarioProfile(s.profile, f.at("profile"));
+  s.gnss = profile.gnss;
   f.get("name", s.name);
   f.get("seed", s.seed);
+  f.get("world_seed", s.world_seed);
+  if (s.world_seed > 0xffffffffLL) throw InputError(f.at("world_seed") + ": must fit in 32 bits");
   if (f.has("projection")) s.projection = geo::projectionSpecFromJson(f.raw("projection"), f.at("projection"));
   if (!f.has("world")) throw InputError(f.at("world") + ": required");
   s.world = parseWorld(f.raw("world"), f.at("world"));
-  f.getList("passes", s.passes, parsePass);
-  f.getList("lidars", s.lidars, parseLidar);
-  if (f.has("gnss")) s.gnss = parseGnss(f.raw("gnss"), f.at("gnss"));
+  f.getList("passes", s.passes,
+            [&profile](const json& j, const std::string& at) { return parsePass(j, at, profile.pass); });
+  f.getList("lidars", s.lidars,
+            [&profile](const json& j, const std::string& at) { return parseLidar(j, at, profile.lidar); });
+  if (f.has("gnss")) s.gnss = parseGnss(f.raw("gnss"), f.at("gnss"), profile.gnss);
   if (s.passes.empty()) throw InputError(f.at("passes") + ": at least one pass is required");
   if (s.passes.size() > 32) throw InputError(f.at("passes") + ": at most 32 passes (one bit each in the world's pass masks)");
   const auto requireUnique = [&](const std::vector<std::string>& names, const std::string& what) {
@@ -344,7 +401,7 @@ ScenarioConfig parseScenarioJson(const std::string& text, const std::string& whe
 
 std::filesystem::path scenarioDirectory() { return RIVERMAP_SCENARIO_DIR; }
 
-ScenarioConfig loadScenario(const std::string& name_or_path) {
+ScenarioConfig loadScenario(const std::string& name_or_path, const std::string& profile) {
   // A file of that name, else a named scenario (a folder of the same name, e.g. an earlier run's output, is
   // not a scenario file).
   std::filesystem::path path(name_or_path);
@@ -353,7 +410,7 @@ ScenarioConfig loadScenario(const std::string& name_or_path) {
   if (!std::filesystem::is_regular_file(path))
     throw InputError("scenario '" + name_or_path + "': no such file, and no named scenario in " +
                      scenarioDirectory().string());
-  ScenarioConfig scenario = parseScenarioJson(io::readFile(path), path.string());
+  ScenarioConfig scenario = parseScenarioJson(io::readFile(path), path.string(), profile);
   if (scenario.name.empty()) scenario.name = path.stem().string();
   return scenario;
 }

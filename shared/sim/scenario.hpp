@@ -83,6 +83,12 @@ struct PassConfig {
   /// Heading minus course over ground (a current or wind across the boat) [deg]: varies slowly (periods of
   /// 40-120 s) within the range; [0, 0] = the bow points along the course (but for the small yaw wiggle).
   Range crab_deg{0.0, 0.0};
+  /// Roll and pitch from short waves and wakes, on top of the slow swell: amplitudes [deg] (0 = none) and
+  /// the range their periods are drawn from [s]; they swell and fade over 35-55 s.
+  double wave_roll_deg = 0.0, wave_pitch_deg = 0.0;
+  Range wave_period_s{2.0, 6.0};
+  double water_wave_height_m = 0.0;  ///< crest to trough of the waves the LiDARs see (water_surface.hpp)
+  bool water_returns = true;         ///< false: a mirror-calm day, the water returns nothing
   double lateral_wander_fraction = 0.12;  ///< of the river width, amplitude of the side-to-side drift
   double moored_boats_moved_fraction = 0.0;
   double moored_boats_removed_fraction = 0.0;
@@ -111,6 +117,12 @@ struct LidarConfig {
   double mixed_pixel_probability = 0.3;  ///< at a range jump > 0.5 m, chance of a point between the two
   double water_return_probability = 0.03;
   double water_return_max_range_m = 12.0;
+  /// Water returns fewer at grazing angles: water_return_probability for rays 30 deg or more below the
+  /// horizon, falling with the square of the steepness below that.
+  bool water_grazing_falloff = false;
+  /// The true mount differs from T_body_sensor by a calibration error (mounting_error.hpp): a rotation of this
+  /// many degrees about a random axis and a shift of this many metres, fixed for the sensor on its boat.
+  double mounting_error_deg = 0.0, mounting_error_m = 0.0;
 };
 
 struct GnssConfig {
@@ -128,22 +140,38 @@ struct GnssConfig {
   double wrong_fix_per_hour = 4.0;     ///< rate of wrong-FIX jumps in open sky
   Range wrong_fix_offset_m{0.3, 1.2};
   Range wrong_fix_duration_s{2.0, 6.0};
+  // Receivers as they behave (gnss_errors.hpp). Off (0, [1, 1]) by default; the "river" profile sets them.
+  double multipath_sigma_fix_m = 0.0;     ///< per horizontal axis where the sky is most blocked (vertical 1.5x)
+  double multipath_sigma_float_m = 0.0;
+  double multipath_sigma_dgps_m = 0.0;    ///< single-point: twice this
+  double multipath_correlation_time_s = 8.0;
+  double float_bias_sigma_m = 0.0;        ///< the slowly wandering FLOAT bias, per horizontal axis (vertical 1.5x)
+  double float_bias_correlation_time_s = 60.0;
+  double wrong_refix_probability = 0.0;   ///< chance that a re-fix resolves the wrong integers
+  Range reported_sigma_scale{1.0, 1.0};   ///< GST sigma / true sigma, log-uniform, redrawn every 20-60 s
+  double time_offset_s = 0.0;             ///< receiver clock minus LiDAR clock: a fix stamped t is the antenna at t - offset
+  double cold_start_s = 0.0;              ///< receiver switched on with the pass: no FIX before this [s]
 };
 
 struct ScenarioConfig {
   std::string name;
-  unsigned seed = 1;
+  unsigned seed = 1;            ///< the sampling: motion, GNSS and LiDAR noise of every pass
+  long long world_seed = -1;    ///< the world's layout of features (buildings, boats, trees); < 0 = `seed`
+  std::string profile = "easy";  ///< the defaults of the sensor and world models (scenario_profile.hpp)
   geo::ProjectionSpec projection;
   WorldConfig world;
   std::vector<PassConfig> passes;
   std::vector<LidarConfig> lidars;
   GnssConfig gnss;
+
+  unsigned worldSeed() const { return world_seed < 0 ? seed : static_cast<unsigned>(world_seed); }
 };
 
 /// Loads a scenario by name ("tiny", "demo": files in the scenario folder) or by path to a JSON file.
+/// `profile`, when not empty, replaces the file's "profile" (the defaults its own fields then override).
 /// Throws InputError naming the file and the offending field.
-ScenarioConfig loadScenario(const std::string& name_or_path);
-ScenarioConfig parseScenarioJson(const std::string& text, const std::string& where);
+ScenarioConfig loadScenario(const std::string& name_or_path, const std::string& profile = {});
+ScenarioConfig parseScenarioJson(const std::string& text, const std::string& where, const std::string& profile = {});
 std::filesystem::path scenarioDirectory();
 
 }  // namespace rivermap::sim

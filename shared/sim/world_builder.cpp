@@ -19,7 +19,7 @@ constexpr double kStretch_m = 60.0;       // feature density is drawn per stretc
 class Builder {
  public:
   Builder(const ScenarioConfig& scenario)
-      : config_(scenario.world), rng_(scenario.seed * 7919u + 17u),
+      : config_(scenario.world), rng_(scenario.worldSeed() * 7919u + 17u),
         water_m_(scenario.passes.empty() ? 0.0 : scenario.passes.front().water_level_m),
         pass_count_(static_cast<int>(scenario.passes.size())), passes_(scenario.passes) {}
 

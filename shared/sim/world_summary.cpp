@@ -9,8 +9,9 @@ namespace rivermap::sim {
 std::string describeWorld(const ScenarioConfig& scenario, const World& world) {
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof(line), "scenario %s (seed %u): %zu reaches, %zu boxes\n", scenario.name.c_str(),
-                scenario.seed, world.reaches.size(), world.boxes.size());
+  std::snprintf(line, sizeof(line), "scenario %s (profile %s, seed %u, world seed %u): %zu reaches, %zu boxes\n",
+                scenario.name.c_str(), scenario.profile.c_str(), scenario.seed, scenario.worldSeed(), world.reaches.size(),
+                world.boxes.size());
   out += line;
   for (const auto& r : world.reaches) {
     const auto [lo, hi] = std::minmax_element(r.width_m.begin(), r.width_m.end());

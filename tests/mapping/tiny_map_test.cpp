@@ -245,11 +245,13 @@ class mapping_tiny_rebuild : public test::TempDirTest {
 TEST_F(mapping_tiny_rebuild, SameInputKeepsEveryFileAndVersion) {
   const fs::path folder = copyOfGroundTruthMap();
   const auto before = filesOf(folder);
+  // 1 from a fresh build tree; more where the fixture map was rebuilt over an older one.
+  const long long version_before = map::readMapFolder(folder).map_version;
   const MapBuildConfig config;
   const auto passes = openPasses({{kSurvey, "ground-truth"}}, config);
   const auto summary = writeMapFolder(folder, buildMap(passes, config));
   EXPECT_FALSE(summary.changed);
-  EXPECT_EQ(summary.map_version, 1);
+  EXPECT_EQ(summary.map_version, version_before);
   EXPECT_EQ(summary.tiles_unchanged, before.size() / 2 - 1);  // PCD + .bt per tile, plus map.json and the YAML
   EXPECT_EQ(filesOf(folder), before);  // byte for byte: the build is deterministic
 }
@@ -288,7 +290,7 @@ TEST_F(mapping_tiny_rebuild, AChangedStretchOfTrajectoryBumpsOnlyTheTilesItSees)
   const MapBuildConfig config;
   const auto summary = writeMapFolder(folder, buildMap(openPasses({{kSurvey, path("raised.tum").string()}}, config), config));
   EXPECT_TRUE(summary.changed);
-  EXPECT_EQ(summary.map_version, 2);
+  EXPECT_EQ(summary.map_version, old.map_version + 1);
   EXPECT_GT(summary.tiles_changed, 0u);
   EXPECT_GT(summary.tiles_unchanged, 0u);
   const auto now = map::readMapFolder(folder);

@@ -212,5 +212,42 @@ TEST(sim_boat_motion, ACrabbingBoatsHeadingDiffersFromItsCourse) {
   EXPECT_GT(hi - lo, 1.0);   // it varies
 }
 
+// Short waves and wakes: the roll and pitch they add (the run with them minus the same seed's run without,
+// whose slow swell is the same) oscillate with periods in the configured range, at about the configured size.
+TEST(sim_boat_motion, ShortWavesRollAndPitchTheBoatWithPeriodsOfSeconds) {
+  const Route route = test::straightRoute({0.0, 0.0}, {600.0, 0.0}, 30.0);
+  PassConfig calm = test::simplePass();
+  PassConfig waves = calm;
+  waves.wave_roll_deg = 2.0, waves.wave_pitch_deg = 1.0, waves.wave_period_s = {2.0, 6.0};
+  const BoatTrajectory a = BoatTrajectory::generate(route, calm, 0.0, 12u), b = BoatTrajectory::generate(route, waves, 0.0, 12u);
+  ASSERT_EQ(a.samples().size(), b.samples().size());
+  for (const auto& [axis, amplitude_deg] : {std::pair{0, 2.0}, std::pair{1, 1.0}}) {
+    double sum2 = 0.0, peak = 0.0, previous = 0.0, first_crossing_s = -1.0, last_crossing_s = 0.0;
+    int crossings = 0;
+    for (size_t i = 0; i < a.samples().size(); ++i) {
+      const Eigen::Matrix3d Ra = a.samples()[i].orientation.toRotationMatrix(), Rb = b.samples()[i].orientation.toRotationMatrix();
+      const double d = axis == 0 ? test::rollOf(Rb) - test::rollOf(Ra) : test::pitchOf(Rb) - test::pitchOf(Ra);
+      sum2 += d * d, peak = std::max(peak, std::abs(d));
+      if (i > 0 && (previous < 0.0) != (d < 0.0)) {
+        const double t = a.samples()[i].stamp_s;
+        if (first_crossing_s < 0.0) first_crossing_s = t;
+        last_crossing_s = t, ++crossings;
+      }
+      previous = d;
+    }
+    const double rms_deg = std::sqrt(sum2 / static_cast<double>(a.samples().size())) / test::kDeg;
+    const double mean_period_s = 2.0 * (last_crossing_s - first_crossing_s) / (crossings - 1);
+    std::printf("%s from waves: RMS %.2f deg, peak %.2f deg (amplitude %.1f), mean period %.2f s over %d crossings\n",
+                axis == 0 ? "roll" : "pitch", rms_deg, peak / test::kDeg, amplitude_deg, mean_period_s, crossings);
+    EXPECT_GT(rms_deg, 0.3 * amplitude_deg);
+    EXPECT_LT(rms_deg, 0.6 * amplitude_deg);
+    EXPECT_LT(peak / test::kDeg, 1.3 * amplitude_deg);
+    // The sum of two sinusoids crosses zero at least as often as its slower one; at most as its faster one
+    // (plus the rare extra crossings near a beat's minimum).
+    EXPECT_GT(mean_period_s, 1.5);
+    EXPECT_LT(mean_period_s, 6.5);
+  }
+}
+
 }  // namespace
 }  // namespace rivermap::sim

@@ -317,6 +317,69 @@ TEST_F(sim_lidar_model, WaterReturnsOnlyNearTheBoatAndOnTheWater) {
   for (const auto& p : cloud) EXPECT_EQ(p.ring, 0);
 }
 
+// Water as it is: returns on the waves (their heights spread by the waves, not only by the range noise), fewer
+// at grazing angles, none on a mirror-calm day.
+TEST_F(sim_lidar_model, WaterReturnsLieOnTheWavesAreFewerAtGrazingAnglesAndSomeDaysNone) {
+  const std::vector<Box> none;
+  const RayCaster open(none, 0);
+  LidarConfig config = cleanConfig();
+  config.water_return_probability = 1.0;
+  config.water_return_max_range_m = 12.0;
+  const Eigen::Isometry3d mount = config.T_body_sensor.transform();
+  const auto heights = [&](const LidarModel& model, io::LidarCloud& cloud) {
+    model.scan(boat_, 1005.0, 3, cloud);
+    std::vector<double> z;
+    for (const auto& c : check(config, 1005.0, cloud)) z.push_back(c.origin.z() + c.range * c.direction.z());
+    return z;
+  };
+  const auto stddev = [](const std::vector<double>& z) {
+    double mean = 0.0, sum2 = 0.0;
+    for (double v : z) mean += v / static_cast<double>(z.size());
+    for (double v : z) sum2 += (v - mean) * (v - mean);
+    return std::sqrt(sum2 / static_cast<double>(z.size()));
+  };
+  io::LidarCloud flat_cloud, wavy_cloud;
+  const std::vector<double> flat = heights(LidarModel(config, open, WaterSurface{0.0, 0.0, true}, mount), flat_cloud);
+  const WaterSurface waves{0.0, 0.4, true};
+  const std::vector<double> wavy = heights(LidarModel(config, open, waves, mount), wavy_cloud);
+  ASSERT_EQ(flat.size(), wavy.size()) << "the waves move the returns, they do not add or remove any";
+  // Two trains of shares 0.6 and 0.4 of the half height: RMS 0.5 * 0.4 * sqrt((0.36 + 0.16) / 2) = 0.102 m.
+  const double wave_rms = std::sqrt(std::pow(stddev(wavy), 2) - std::pow(stddev(flat), 2));
+  std::printf("water return heights: flat %.3f m spread, waves 0.4 m high %.3f m (the waves' RMS: %.3f, expected 0.102)\n",
+              stddev(flat), stddev(wavy), wave_rms);
+  EXPECT_LT(stddev(flat), config.range_noise_m);  // the range noise, seen along steep rays
+  EXPECT_NEAR(wave_rms, 0.102, 0.03);
+  for (size_t i = 0; i < wavy_cloud.size(); i += 5) {
+    const auto& p = wavy_cloud[i];
+    const Eigen::Vector3d q = boat_.T_map_body(1005.0 + p.t) * mount * Eigen::Vector3d(p.x, p.y, p.z);
+    EXPECT_NEAR(q.z(), waves.heightAt(q.head<2>(), 1005.0 + p.t), 5 * config.range_noise_m) << "on the wave under it";
+    EXPECT_LE(std::abs(q.z()), 0.2 + 5 * config.range_noise_m) << "within half the wave height of the level";
+  }
+
+  // Grazing: the share of each ring's returns that remain is its steepness below the horizon over sin 30, squared.
+  config.water_grazing_falloff = true;
+  io::LidarCloud grazing_cloud;
+  LidarModel(config, open, WaterSurface{0.0, 0.0, true}, mount).scan(boat_, 1005.0, 3, grazing_cloud);
+  std::map<int, std::pair<double, double>> per_ring;  // ring -> (without falloff, with)
+  for (const auto& p : flat_cloud) per_ring[p.ring].first += 1.0;
+  for (const auto& p : grazing_cloud) per_ring[p.ring].second += 1.0;
+  const LidarModel probe(config, open, 0.0);
+  for (const auto& [ring, counts] : per_ring) {
+    if (counts.first < 200.0) continue;
+    double elevation_rad = 0.0;
+    for (const auto& beam : probe.beams())
+      if (beam.ring == ring) elevation_rad = beam.elevation_rad;
+    const double steepness = std::min(1.0, std::abs(std::sin(elevation_rad)) / 0.5);
+    std::printf("  ring %2d: %4.0f returns, with grazing falloff %4.0f (expected share %.2f)\n", ring, counts.first,
+                counts.second, steepness * steepness);
+    // The boat's roll and pitch (up to 2.6 deg) tilt each ring a little over the sweep.
+    EXPECT_NEAR(counts.second / counts.first, steepness * steepness, 0.08) << "ring " << ring;
+  }
+
+  LidarModel(config, open, WaterSurface{0.0, 0.2, false}, mount).scan(boat_, 1005.0, 3, grazing_cloud);
+  EXPECT_TRUE(grazing_cloud.empty()) << "a mirror-calm day returns nothing";
+}
+
 TEST_F(sim_lidar_model, EmptyWorldGivesAnEmptyCloud) {
   const std::vector<Box> none;
   const RayCaster open(none, 0);

@@ -250,5 +250,59 @@ TEST_F(sim_pass_generator, FailureLeavesNoPartialFolder) {
   EXPECT_TRUE(fs::is_empty(out)) << (fs::is_empty(out) ? "" : fs::directory_iterator(out)->path().string());
 }
 
+// A LiDAR mounted off its configured mount (mounting_error_deg / _m): the manifest keeps the configured mount,
+// the ground truth is the true sensor, and the points lie on the true surfaces only through the true mount.
+using sim_mounting_error = ::rivermap::test::TempDirTest;
+
+TEST_F(sim_mounting_error, PointsLieOnTheSurfacesThroughTheTrueMountNotTheConfiguredOne) {
+  ScenarioConfig scenario = loadScenario("tiny");
+  scenario.lidars.resize(1);  // the VLP-32C
+  scenario.lidars[0].mounting_error_deg = 1.0, scenario.lidars[0].mounting_error_m = 0.05;
+  const World world = buildWorld(scenario);
+  GenerateOptions options;
+  options.max_duration_s = 1.0;
+  fs::create_directories(path("out"));
+  writeWorldJson(path("out") / "world.json", world, {"survey", "navigation"});
+  generatePass(scenario, world, 0, path("out"), options);
+  const dataset::PassDataset d = dataset::PassDataset::open(path("out") / "survey");
+  const Trajectory body = io::readTum(path("out") / "survey" / d.manifest().body_ground_truth);
+  const Trajectory sensor = io::readTum(path("out") / "survey" / d.manifest().lidar("vlp32c").ground_truth);
+  const Eigen::Isometry3d configured = scenario.lidars[0].T_body_sensor.transform();
+  EXPECT_TRUE(d.manifest().lidar("vlp32c").T_body_sensor.isApprox(configured, 1e-9)) << "the manifest: as configured";
+  // The true mount, measured from the ground truth files (both sampled at the first sweep's stamp).
+  ASSERT_NEAR(sensor[0].stamp_s, body[0].stamp_s, 1e-6);
+  const Eigen::Isometry3d measured = body[0].T_map_frame.inverse() * sensor[0].T_map_frame;
+  const Eigen::Isometry3d error = configured.inverse() * measured;
+  EXPECT_NEAR(Eigen::AngleAxisd(error.linear()).angle() * 180.0 / M_PI, 1.0, 2e-3);
+  EXPECT_NEAR(error.translation().norm(), 0.05, 2e-4);
+
+  std::vector<Box> boxes;
+  for (const auto& b : world.boxes)
+    if (b.passes & 1u) boxes.push_back(b);
+  io::LidarCloud cloud;
+  d.loadFrame("vlp32c", 5, cloud);
+  const double stamp = d.frames("vlp32c")[5].stamp_s;
+  size_t i = 0;
+  while (i + 2 < body.size() && body[i + 1].stamp_s <= stamp) ++i;  // the body at the sweep (10 ms steps)
+  const auto medianDistance = [&](const Eigen::Isometry3d& T_body_sensor) {
+    std::vector<double> distance;
+    for (size_t k = 0; k < cloud.size(); k += 7) {
+      const auto& p = cloud[k];
+      const size_t j = std::min(body.size() - 1, i + static_cast<size_t>(std::lround(p.t / 0.01)));
+      const Eigen::Vector3d q = body[j].T_map_frame * T_body_sensor * Eigen::Vector3d(p.x, p.y, p.z);
+      double best = std::abs(q.z() - d.manifest().water_level_m);
+      for (const auto& b : boxes) best = std::min(best, distanceToBoxSurface_m(b, q));
+      distance.push_back(best);
+    }
+    std::nth_element(distance.begin(), distance.begin() + distance.size() / 2, distance.end());
+    return distance[distance.size() / 2];
+  };
+  const double through_true = medianDistance(measured), through_configured = medianDistance(configured);
+  std::printf("median distance to the true surfaces: through the true mount %.3f m, the configured %.3f m\n",
+              through_true, through_configured);
+  EXPECT_LT(through_true, 0.04);  // range noise 3 cm, the body pose within 5 ms
+  EXPECT_GT(through_configured, 2.0 * through_true);
+}
+
 }  // namespace
 }  // namespace rivermap::sim

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "shared/sim/world_builder.hpp"
 #include "tests/sim/sim_test_util.hpp"
 
 namespace rivermap::sim {
@@ -89,6 +90,61 @@ TEST(sim_scenario, UnknownReachInARouteIsNamed) {
   EXPECT_CONTAINS(error, "canal");
   EXPECT_CONTAINS(error, "route");
   EXPECT_CONTAINS(error, "survey");
+}
+
+// Profiles set the defaults; the scenario's own fields override them; --profile (the override) replaces the file's.
+TEST(sim_scenario, AProfileSetsTheDefaultsAndTheScenarioOverridesThem) {
+  const ScenarioConfig easy = parseScenarioJson(scenarioWith(""), "t.json");
+  EXPECT_EQ(easy.profile, "easy");
+  EXPECT_EQ(easy.gnss.multipath_sigma_fix_m, 0.0);
+  EXPECT_EQ(easy.passes[0].wave_roll_deg, 0.0);
+  EXPECT_EQ(easy.lidars[0].mounting_error_deg, 0.0);
+  const ScenarioConfig river = parseScenarioJson(scenarioWith("", R"("profile": "river", )"), "t.json");
+  EXPECT_GT(river.gnss.multipath_sigma_fix_m, 0.0);
+  EXPECT_GT(river.passes[0].wave_roll_deg, 0.0);
+  EXPECT_GT(river.passes[0].water_wave_height_m, 0.0);
+  EXPECT_GT(river.lidars[0].mounting_error_deg, 0.0);
+  EXPECT_TRUE(river.lidars[0].water_grazing_falloff);
+  const ScenarioConfig own = parseScenarioJson(
+      scenarioWith(R"("wave_roll_deg": 0, )", R"("profile": "river", "gnss": {"time_offset_s": 0.02}, )"), "t.json");
+  EXPECT_EQ(own.passes[0].wave_roll_deg, 0.0);
+  EXPECT_EQ(own.gnss.time_offset_s, 0.02);
+  EXPECT_GT(own.gnss.float_bias_sigma_m, 0.0) << "the profile's other defaults stay";
+  EXPECT_EQ(parseScenarioJson(scenarioWith(""), "t.json", "river").profile, "river");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith("", R"("profile": "hard", )"), "t.json"); }),
+                  "t.json.profile: unknown profile 'hard'");
+}
+
+TEST(sim_scenario, TheWorldSeedIsSeparateFromTheSamplingSeed) {
+  const ScenarioConfig plain = parseScenarioJson(scenarioWith("", R"("seed": 4, )"), "t.json");
+  EXPECT_EQ(plain.worldSeed(), 4u) << "without world_seed the world follows the seed";
+  const ScenarioConfig own = parseScenarioJson(scenarioWith("", R"("seed": 4, "world_seed": 9, )"), "t.json");
+  EXPECT_EQ(own.seed, 4u);
+  EXPECT_EQ(own.worldSeed(), 9u);
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith("", R"("world_seed": -2, )"), "t.json"); }), "world_seed");
+  // Another world seed: the same reaches, other buildings and boats.
+  const ScenarioConfig tiny = loadScenario("tiny");
+  ScenarioConfig other = tiny;
+  other.world_seed = 12345;
+  const World a = buildWorld(tiny), b = buildWorld(other);
+  ASSERT_EQ(a.reaches.size(), b.reaches.size());
+  EXPECT_NEAR(a.reaches[0].centerline.length_m(), b.reaches[0].centerline.length_m(), 1e-9);
+  size_t same = 0;
+  for (size_t i = 0; i < std::min(a.boxes.size(), b.boxes.size()); ++i)
+    same += a.boxes[i].center_m.isApprox(b.boxes[i].center_m, 1e-9) ? 1 : 0;
+  EXPECT_LT(static_cast<double>(same), 0.5 * static_cast<double>(a.boxes.size())) << "the features moved";
+}
+
+TEST(sim_scenario, BadBehaviourValuesAreNamed) {
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith("", R"("gnss": {"multipath_sigma_fix_m": -1}, )"), "t.json"); }),
+                  "t.json.gnss.multipath_sigma_fix_m: must not be negative");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith("", R"("gnss": {"wrong_refix_probability": 2}, )"), "t.json"); }),
+                  "wrong_refix_probability");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith("", R"("gnss": {"time_offset_s": 5}, )"), "t.json"); }),
+                  "time_offset_s");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("wave_roll_deg": 40, )"), "t.json"); }), "wave_roll_deg");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("water_wave_height_m": 5, )"), "t.json"); }),
+                  "water_wave_height_m");
 }
 
 TEST(sim_scenario, MissingScenarioIsAnInputError) {

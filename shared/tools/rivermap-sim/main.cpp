@@ -51,13 +51,24 @@ int main(int argc, char** argv) {
   int threads = 2;
   double duration_s = 0.0;
   bool no_lidar = false, describe = false;
-  long long seed = -1;
+  long long seed = -1, world_seed = -1;
   app.add_option("-s,--scenario", scenario_name, "named scenario (tiny, demo) or a scenario JSON file")->capture_default_str();
   app.add_option("-o,--out", out_dir, "output folder (default: out/<scenario>); passes become sub-folders");
   app.add_option("-p,--pass", only_pass, "generate only this pass (default: all passes of the scenario)");
   app.add_option("-j,--threads", threads, "threads rendering LiDAR sweeps")->capture_default_str()->check(CLI::Range(1, 64));
   app.add_option("--duration", duration_s, "cut every pass after this many seconds (0: whole pass)")->check(CLI::NonNegativeNumber);
-  app.add_option("--seed", seed, "override the scenario's seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "override the scenario's sampling seed (motion, GNSS and LiDAR noise)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--world-seed", world_seed,
+                 "override the scenario's world seed (the layout of buildings, moored boats and bank features;\n"
+                 "default: the scenario's world_seed, else its seed)")
+      ->check(CLI::Range(0LL, 0xffffffffLL));
+  std::string profile;
+  app.add_option("--profile", profile,
+                 "model defaults the scenario starts from, replacing its own 'profile': easy (receiver noise only,\n"
+                 "as the project was first measured) or river (multipath, a wandering FLOAT bias, wrong re-fixes,\n"
+                 "an optimistic or pessimistic GST, a clock offset; docs/scenario-format.md)")
+      ->check(CLI::IsMember({"easy", "river"}));
   app.add_flag("--no-lidar", no_lidar, "skip the LiDAR sweeps (GNSS, ground truth and labels only)");
   std::string lidar_format = "pcd";
   app.add_option("--lidar-format", lidar_format,
@@ -68,8 +79,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    rivermap::sim::ScenarioConfig scenario = rivermap::sim::loadScenario(scenario_name);
+    rivermap::sim::ScenarioConfig scenario = rivermap::sim::loadScenario(scenario_name, profile);
     if (seed >= 0) scenario.seed = static_cast<unsigned>(seed);
+    if (world_seed >= 0) scenario.world_seed = world_seed;
     const rivermap::sim::World world = rivermap::sim::buildWorld(scenario);
     std::printf("%s", rivermap::sim::describeWorld(scenario, world).c_str());
     if (describe) return 0;

@@ -12,6 +12,7 @@ namespace rivermap::sim {
 namespace {
 constexpr double kMixedPixelJump_m = 0.5;
 constexpr float kWaterIntensity = 3.0f;
+constexpr float kHullReflectivity = 0.45f;  // painted hulls of passing vessels
 }  // namespace
 
 double azimuthStep_deg(const LidarConfig& config) {
@@ -50,11 +51,13 @@ ScanCounts LidarModel::fire(const BoatTrajectory& boat, double stamp_s, std::uin
   const double step_rad = 2.0 * M_PI / static_cast<double>(steps_);
   const double spin_rad_per_s = 2.0 * M_PI * config_.rate_hz;
   std::vector<double> previous_range(beams_.size(), -1.0);  // per laser, for mixed pixels at edges
+  std::vector<PreparedBox> hulls;  // the moving vessels at this firing (they move millimetres per step)
   for (std::size_t k = 0; k < steps_; ++k) {
     const double t_step = static_cast<double>(k) * step_s;
     const Eigen::Isometry3d T_map_sensor = boat.T_map_body(stamp_s + t_step) * T_body_sensor_;
     const Eigen::Vector3d origin = T_map_sensor.translation();
     const double rotor_rad = static_cast<double>(k) * step_rad;
+    if (vessels_ != nullptr) vessels_->hullsAt(stamp_s + t_step, hulls);
     for (std::size_t laser = 0; laser < beams_.size(); ++laser) {
       const LaserBeam& beam = beams_[laser];
       ++counts.rays;
@@ -69,6 +72,14 @@ ScanCounts LidarModel::fire(const BoatTrajectory& boat, double stamp_s, std::uin
       const bool reaches_water = t_water > 0.0 && t_water < config_.max_range_m;
       RayHit hit;
       bool solid = caster_.cast(origin, d_map, reaches_water ? t_water : config_.max_range_m, hit);
+      float reflectivity = solid ? caster_.boxes()[static_cast<std::size_t>(hit.box)].reflectivity : 0.0f;
+      for (const PreparedBox& hull : hulls) {
+        RayHit on_hull;
+        if (hull.intersect(origin, d_map, solid ? hit.range_m : reaches_water ? t_water : config_.max_range_m, on_hull)) {
+          hit = on_hull, solid = true;
+          reflectivity = kHullReflectivity;
+        }
+      }
       double range = solid ? hit.range_m : -1.0;
       float intensity = 0.0f;
       bool water = false;
@@ -81,8 +92,7 @@ ScanCounts LidarModel::fire(const BoatTrajectory& boat, double stamp_s, std::uin
       }
       if (solid) {
         const double incidence = std::abs(hit.normal.dot(d_map));
-        intensity = static_cast<float>(255.0 * caster_.boxes()[static_cast<std::size_t>(hit.box)].reflectivity *
-                                       (0.3 + 0.7 * incidence));
+        intensity = static_cast<float>(255.0 * reflectivity * (0.3 + 0.7 * incidence));
       }
       const double last = previous_range[laser];
       previous_range[laser] = range;

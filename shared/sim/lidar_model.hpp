@@ -1,12 +1,14 @@
 #pragma once
 // A spinning Velodyne on the moving boat: each azimuth step fires from the sensor pose at its own time, so
 // the sweep is distorted by the motion as on the real sensor. Range noise, dropout, spikes, mixed pixels at
-// edges, rare water returns near the boat (on waves, fewer at grazing angles). Points are written in the sensor frame at their firing time.
+// edges, rare water returns near the boat (on waves, fewer at grazing angles), other vessels where they are
+// at each firing. Points are written in the sensor frame at their firing time.
 #include <cstdint>
 #include <vector>
 
 #include "shared/io/lidar_pcd.hpp"
 #include "shared/sim/boat_motion.hpp"
+#include "shared/sim/moving_vessels.hpp"
 #include "shared/sim/ray_caster.hpp"
 #include "shared/sim/scenario.hpp"
 #include "shared/sim/velodyne_beams.hpp"
@@ -47,11 +49,14 @@ class LidarModel {
   double sweepDuration_s() const { return 1.0 / config_.rate_hz; }
   std::size_t raysPerSweep() const { return beams_.size() * steps_; }
   const LidarConfig& config() const { return config_; }
+  /// Other vessels moving during the sweep (not owned; null or empty: none).
+  void setVessels(const MovingVessels* vessels) { vessels_ = vessels; }
 
  private:
   LidarConfig config_;
   const RayCaster& caster_;
   WaterSurface water_;
+  const MovingVessels* vessels_ = nullptr;
   std::vector<LaserBeam> beams_;
   std::size_t steps_;
   Eigen::Isometry3d T_body_sensor_;

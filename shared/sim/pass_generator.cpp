@@ -215,6 +215,7 @@ PassSummary generatePass(const ScenarioConfig& scenario, const World& world, std
     const double end = options.max_duration_s > 0.0 ? std::min(boat.endStamp(), start + options.max_duration_s) : boat.endStamp();
 
     const RayCaster caster(world.boxes, static_cast<int>(pass_index));
+    const MovingVessels vessels(world, pass.vessels, boat.startStamp(), pass.water_level_m);
     const geo::MapProjection projection(scenario.projection);
     GnssModel gnss(scenario.gnss, caster, projection, pass_seed + 1u);
     std::vector<nmea::GnssFix> fixes;
@@ -285,7 +286,8 @@ PassSummary generatePass(const ScenarioConfig& scenario, const World& world, std
       }
       if (options.write_lidar) {
         const WaterSurface water{pass.water_level_m, pass.water_wave_height_m, pass.water_returns};
-        const LidarModel model(lidar, caster, water, T_body_sensor_true);
+        LidarModel model(lidar, caster, water, T_body_sensor_true);
+        model.setVessels(&vessels);
         const std::uint64_t lidar_seed = mixSeed(pass_seed, stableHash(lidar.name));
         RenderedLidar rendered = options.lidar_format == LidarFormat::kCapture
                                      ? renderCapture(model, boat, stamps, dir / entry.capture, entry, fixes, lidar_seed, options)

@@ -47,7 +47,7 @@ RayCaster::RayCaster(const std::vector<Box>& boxes, int pass_index) {
   for (const auto& box : boxes)
     if (box.passes & bit) boxes_.push_back(box);
   for (const auto& box : boxes_)
-    prepared_.push_back({box.center_m, box.half_extents_m, std::cos(box.yaw_rad), std::sin(box.yaw_rad)});
+    prepared_.push_back(PreparedBox::of(box));
   const int n = static_cast<int>(boxes_.size());
   order_.resize(static_cast<size_t>(n));
   std::vector<Eigen::Vector3d> lower(order_.size()), upper(order_.size()), centroid(order_.size());
@@ -129,23 +129,26 @@ void RayCaster::build(int index, int first, int count, const std::vector<Eigen::
   at(nodes_, index).count = -right_index;
 }
 
-bool RayCaster::intersectBox(int b, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
-                             RayHit& hit) const {
-  const PreparedBox& box = prepared_[static_cast<size_t>(b)];
-  const Eigen::Vector3d d = origin - box.center;
+PreparedBox PreparedBox::of(const Box& box) {
+  return {box.center_m, box.half_extents_m, std::cos(box.yaw_rad), std::sin(box.yaw_rad)};
+}
+
+bool PreparedBox::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
+                            RayHit& hit) const {
+  const Eigen::Vector3d d = origin - center;
   // Into the box frame (rotation by -yaw about z).
-  const Eigen::Vector3d o(box.cos_yaw * d.x() + box.sin_yaw * d.y(), -box.sin_yaw * d.x() + box.cos_yaw * d.y(), d.z());
-  const Eigen::Vector3d v(box.cos_yaw * direction.x() + box.sin_yaw * direction.y(),
-                          -box.sin_yaw * direction.x() + box.cos_yaw * direction.y(), direction.z());
+  const Eigen::Vector3d o(cos_yaw * d.x() + sin_yaw * d.y(), -sin_yaw * d.x() + cos_yaw * d.y(), d.z());
+  const Eigen::Vector3d v(cos_yaw * direction.x() + sin_yaw * direction.y(),
+                          -sin_yaw * direction.x() + cos_yaw * direction.y(), direction.z());
   double t0 = 0.0, t1 = t_max;
   int entry_axis = -1;
   for (int a = 0; a < 3; ++a) {
     if (std::abs(v[a]) < 1e-12) {
-      if (std::abs(o[a]) > box.half[a]) return false;
+      if (std::abs(o[a]) > half[a]) return false;
       continue;
     }
     const double inv = 1.0 / v[a];
-    double near = (-box.half[a] - o[a]) * inv, far = (box.half[a] - o[a]) * inv;
+    double near = (-half[a] - o[a]) * inv, far = (half[a] - o[a]) * inv;
     if (near > far) std::swap(near, far);
     if (near > t0) t0 = near, entry_axis = a;
     if (far < t1) t1 = far;
@@ -155,9 +158,15 @@ bool RayCaster::intersectBox(int b, const Eigen::Vector3d& origin, const Eigen::
   Eigen::Vector3d n_local = Eigen::Vector3d::Zero();
   n_local[entry_axis] = v[entry_axis] > 0.0 ? -1.0 : 1.0;
   hit.range_m = t0;
+  hit.normal = Eigen::Vector3d(cos_yaw * n_local.x() - sin_yaw * n_local.y(),
+                               sin_yaw * n_local.x() + cos_yaw * n_local.y(), n_local.z());
+  return true;
+}
+
+bool RayCaster::intersectBox(int b, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
+                             RayHit& hit) const {
+  if (!prepared_[static_cast<size_t>(b)].intersect(origin, direction, t_max, hit)) return false;
   hit.box = b;
-  hit.normal = Eigen::Vector3d(box.cos_yaw * n_local.x() - box.sin_yaw * n_local.y(),
-                               box.sin_yaw * n_local.x() + box.cos_yaw * n_local.y(), n_local.z());
   return true;
 }
 

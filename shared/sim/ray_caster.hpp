@@ -14,6 +14,15 @@ struct RayHit {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit, facing the ray
 };
 
+/// A yawed box in the form that is cheap to intersect with rays.
+struct PreparedBox {
+  Eigen::Vector3d center, half;
+  double cos_yaw = 1.0, sin_yaw = 0.0;
+  static PreparedBox of(const Box& box);
+  /// Nearest entry into the box within (0, t_max] along the unit `direction`; `hit.box` is left to the caller.
+  bool intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max, RayHit& hit) const;
+};
+
 class RayCaster {
  public:
   /// Keeps the boxes present in pass `pass_index` (moored boats differ between passes).
@@ -33,10 +42,6 @@ class RayCaster {
     Eigen::Vector3d lower, upper;
     int first = 0;   ///< leaf: first index into order_; inner: index of the left child (right = left + 1)
     int count = 0;   ///< leaf: number of boxes (>= 0); inner: minus the index of the right child
-  };
-  struct PreparedBox {  // box in a form that is cheap to intersect
-    Eigen::Vector3d center, half;
-    double cos_yaw, sin_yaw;
   };
   void build(int index, int first, int count, const std::vector<Eigen::Vector3d>& lower,
              const std::vector<Eigen::Vector3d>& upper, const std::vector<Eigen::Vector3d>& centroid);

@@ -190,6 +190,28 @@ StopConfig parseStop(const json& j, const std::string& where) {
   return s;
 }
 
+VesselConfig parseVessel(const json& j, const std::string& where) {
+  const Fields f(j, where, {"reach", "from_s_m", "to_s_m", "speed_mps", "depart_s", "lateral_m", "length_m", "beam_m",
+                            "height_m"});
+  VesselConfig v;
+  f.get("reach", v.reach);
+  f.get("from_s_m", v.from_s_m);
+  f.get("to_s_m", v.to_s_m);
+  f.get("speed_mps", v.speed_mps);
+  f.get("depart_s", v.depart_s);
+  f.get("lateral_m", v.lateral_m);
+  f.get("length_m", v.length_m);
+  f.get("beam_m", v.beam_m);
+  f.get("height_m", v.height_m);
+  if (v.reach.empty()) throw InputError(f.at("reach") + ": required");
+  if (v.speed_mps < 0.0 || v.speed_mps > 15.0) throw InputError(f.at("speed_mps") + ": must be in [0, 15]");
+  if (v.depart_s < 0.0) throw InputError(f.at("depart_s") + ": must not be negative");
+  requirePositive(v.length_m, f.at("length_m"));
+  requirePositive(v.beam_m, f.at("beam_m"));
+  requirePositive(v.height_m, f.at("height_m"));
+  return v;
+}
+
 RouteLeg parseLeg(const json& j, const std::string& where) {
   const Fields f(j, where, {"reach", "from_s_m", "to_s_m"});
   RouteLeg leg;
@@ -203,7 +225,7 @@ PassConfig parsePass(const json& j, const std::string& where, PassConfig p) {
   const Fields f(j, where, {"name", "start_utc", "direction", "route", "water_level_m", "stops", "speed_kn",
                             "start_speed_kn", "rest_s", "acceleration_mps2", "braking_mps2", "crab_deg",
                             "wave_roll_deg", "wave_pitch_deg", "wave_period_s", "water_wave_height_m",
-                            "water_returns", "lateral_wander_fraction",
+                            "water_returns", "vessels", "lateral_wander_fraction",
                             "moored_boats_moved_fraction", "moored_boats_removed_fraction"});
   f.get("name", p.name);
   f.get("start_utc", p.start_utc);
@@ -222,6 +244,7 @@ PassConfig parsePass(const json& j, const std::string& where, PassConfig p) {
   f.get("wave_period_s", p.wave_period_s);
   f.get("water_wave_height_m", p.water_wave_height_m);
   f.get("water_returns", p.water_returns);
+  f.getList("vessels", p.vessels, parseVessel);
   if (p.water_wave_height_m < 0.0 || p.water_wave_height_m > 2.0)
     throw InputError(f.at("water_wave_height_m") + ": must be in [0, 2] (a river, not the sea)");
   f.get("lateral_wander_fraction", p.lateral_wander_fraction);

@@ -67,6 +67,16 @@ struct RouteLeg {
   double from_s_m = 0.0, to_s_m = 0.0;  ///< to < from runs against the reach direction
 };
 
+/// Another vessel sailing during a pass (moving_vessels.hpp).
+struct VesselConfig {
+  std::string reach;
+  double from_s_m = 0.0, to_s_m = 0.0;  ///< to < from sails against the reach's direction
+  double speed_mps = 3.0;
+  double depart_s = 0.0;   ///< after the pass's first sample
+  double lateral_m = 0.0;  ///< left of the centreline, looking along the reach
+  double length_m = 20.0, beam_m = 5.0, height_m = 2.5;  ///< hull above the water (draft 0.3 m below it)
+};
+
 struct PassConfig {
   std::string name;                    ///< "survey", "navigation"
   std::string start_utc;               ///< ISO 8601, e.g. "2023-05-12T03:00:00Z"
@@ -89,6 +99,7 @@ struct PassConfig {
   Range wave_period_s{2.0, 6.0};
   double water_wave_height_m = 0.0;  ///< crest to trough of the waves the LiDARs see (water_surface.hpp)
   bool water_returns = true;         ///< false: a mirror-calm day, the water returns nothing
+  std::vector<VesselConfig> vessels;  ///< other vessels moving during the pass
   double lateral_wander_fraction = 0.12;  ///< of the river width, amplitude of the side-to-side drift
   double moored_boats_moved_fraction = 0.0;
   double moored_boats_removed_fraction = 0.0;

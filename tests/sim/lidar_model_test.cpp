@@ -380,6 +380,52 @@ TEST_F(sim_lidar_model, WaterReturnsLieOnTheWavesAreFewerAtGrazingAnglesAndSomeD
   EXPECT_TRUE(grazing_cloud.empty()) << "a mirror-calm day returns nothing";
 }
 
+// A vessel overtaking the boat: its hull is where it is at each firing, and its track in the sweeps moves at
+// its speed.
+TEST_F(sim_lidar_model, AnOvertakingVesselIsSeenWhereItIsAtEachFiring) {
+  World world;
+  Reach reach;
+  reach.name = "main";
+  reach.centerline = Polyline::smoothThrough({{0.0, -100.0}, {0.0, 300.0}}, 1.0);
+  reach.width_m.assign(reach.centerline.points().size(), 30.0);
+  world.reaches.push_back(reach);
+  VesselConfig overtaking;
+  overtaking.reach = "main", overtaking.from_s_m = 90.0, overtaking.to_s_m = 390.0;  // from y = -10
+  overtaking.speed_mps = 5.0, overtaking.lateral_m = -8.0;                           // x = +8, to the right
+  const MovingVessels vessels(world, {overtaking}, boat_.startStamp(), 0.0);
+  const std::vector<Box> none;
+  const RayCaster open(none, 0);
+  LidarConfig config = cleanConfig();
+  LidarModel model(config, open, 0.0);
+  model.setVessels(&vessels);
+  // The bow: the hull's foremost points (its side is seen up to the bow whether the boat is ahead or behind).
+  const auto track = [&](double stamp, Eigen::Vector3d& bow) {
+    io::LidarCloud cloud;
+    model.scan(boat_, stamp, 5, cloud);
+    bow = Eigen::Vector3d::Constant(-1e9);
+    for (const auto& c : check(config, stamp, cloud)) {
+      const Eigen::Vector3d q = c.origin + c.range * c.direction;
+      if (q.y() > bow.y()) bow = q;
+    }
+    for (const auto& p : cloud) {
+      const Eigen::Vector3d q = boat_.T_map_body(stamp + p.t) * config.T_body_sensor.transform() * Eigen::Vector3d(p.x, p.y, p.z);
+      EXPECT_LT(distanceToBoxSurface_m(vessels.hullAt(0, stamp + p.t), q), 5 * config.range_noise_m)
+          << "on the hull where it was at the firing";
+    }
+    return cloud.size();
+  };
+  Eigen::Vector3d at_2s, at_6s;
+  const size_t seen_2s = track(boat_.startStamp() + 2.0, at_2s), seen_6s = track(boat_.startStamp() + 6.0, at_6s);
+  const double boat_advance_m = (boat_.T_map_body(boat_.startStamp() + 6.0).translation() -
+                                 boat_.T_map_body(boat_.startStamp() + 2.0).translation()).y();
+  std::printf("vessel: %zu and %zu returns; its bow seen at y %.2f and %.2f m: %.2f m in 4 s (vessel 20 m, boat "
+              "%.2f m)\n", seen_2s, seen_6s, at_2s.y(), at_6s.y(), at_6s.y() - at_2s.y(), boat_advance_m);
+  EXPECT_GT(seen_2s, 300u);
+  EXPECT_GT(seen_6s, 300u);
+  EXPECT_NEAR(at_2s.y(), -10.0 + 10.0 + 2.0 * 5.0, 0.2) << "the bow 10 m ahead of the hull's centre";
+  EXPECT_NEAR(at_6s.y() - at_2s.y(), 20.0, 0.2);
+}
+
 TEST_F(sim_lidar_model, EmptyWorldGivesAnEmptyCloud) {
   const std::vector<Box> none;
   const RayCaster open(none, 0);

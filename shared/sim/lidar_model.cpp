@@ -13,6 +13,7 @@ namespace {
 constexpr double kMixedPixelJump_m = 0.5;
 constexpr float kWaterIntensity = 3.0f;
 constexpr float kHullReflectivity = 0.45f;  // painted hulls of passing vessels
+constexpr double kFoliageGapFraction = 0.5;  // of the beams that reach a canopy, those that pass through it
 }  // namespace
 
 double azimuthStep_deg(const LidarConfig& config) {
@@ -72,10 +73,21 @@ ScanCounts LidarModel::fire(const BoatTrajectory& boat, double stamp_s, std::uin
       const bool reaches_water = t_water > 0.0 && t_water < config_.max_range_m;
       RayHit hit;
       bool solid = caster_.cast(origin, d_map, reaches_water ? t_water : config_.max_range_m, hit);
+      // Foliage lets part of the beams through its gaps, on to whatever is behind (the canopy box is left from
+      // inside, so the next cast starts beyond it).
+      const double limit_m = reaches_water ? t_water : config_.max_range_m;
+      for (int k = 0; solid && k < 3 && isFoliage(caster_.boxes()[static_cast<std::size_t>(hit.box)].surface) &&
+                      unit(rng) < kFoliageGapFraction;
+           ++k) {
+        const double entered_m = hit.range_m + 1e-3;
+        RayHit beyond;
+        solid = caster_.cast(origin + entered_m * d_map, d_map, limit_m - entered_m, beyond);
+        if (solid) hit = beyond, hit.range_m += entered_m;
+      }
       float reflectivity = solid ? caster_.boxes()[static_cast<std::size_t>(hit.box)].reflectivity : 0.0f;
       for (const PreparedBox& hull : hulls) {
         RayHit on_hull;
-        if (hull.intersect(origin, d_map, solid ? hit.range_m : reaches_water ? t_water : config_.max_range_m, on_hull)) {
+        if (hull.intersect(origin, d_map, solid ? hit.range_m : limit_m, on_hull)) {
           hit = on_hull, solid = true;
           reflectivity = kHullReflectivity;
         }

@@ -159,11 +159,11 @@ SpanConfig parseSpan(const json& j, const std::string& where) {
   return s;
 }
 
-WorldConfig parseWorld(const json& j, const std::string& where) {
+WorldConfig parseWorld(const json& j, const std::string& where, WorldConfig w) {
   const Fields f(j, where, {"reaches", "bridges", "expressways", "monotonous", "feature_spacing_m",
                             "moored_boat_probability", "building_height_m", "building_length_m", "building_gap_m",
-                            "building_setback_m"});
-  WorldConfig w;
+                            "building_setback_m", "tree_stretch_probability", "railing_stretch_probability",
+                            "people_per_km"});
   f.getList("reaches", w.reaches, parseReach);
   f.getList("bridges", w.bridges, parseBridge);
   f.getList("expressways", w.expressways, parseExpressway);
@@ -174,6 +174,13 @@ WorldConfig parseWorld(const json& j, const std::string& where) {
   f.get("building_length_m", w.building_length_m);
   f.get("building_gap_m", w.building_gap_m);
   f.get("building_setback_m", w.building_setback_m);
+  f.get("tree_stretch_probability", w.tree_stretch_probability);
+  f.get("railing_stretch_probability", w.railing_stretch_probability);
+  f.get("people_per_km", w.people_per_km);
+  for (const char* key : {"tree_stretch_probability", "railing_stretch_probability"})
+    if (f.has(key) && (f.raw(key).get<double>() < 0.0 || f.raw(key).get<double>() > 1.0))
+      throw InputError(f.at(key) + ": must be in [0, 1]");
+  if (w.people_per_km < 0.0 || w.people_per_km > 1000.0) throw InputError(f.at("people_per_km") + ": must be in [0, 1000]");
   if (w.reaches.empty()) throw InputError(f.at("reaches") + ": at least one reach is required");
   requirePositive(w.feature_spacing_m[0], f.at("feature_spacing_m"));
   return w;
@@ -391,7 +398,7 @@ ScenarioConfig parseScenarioJson(const std::string& text, const std::string& whe
   if (s.world_seed > 0xffffffffLL) throw InputError(f.at("world_seed") + ": must fit in 32 bits");
   if (f.has("projection")) s.projection = geo::projectionSpecFromJson(f.raw("projection"), f.at("projection"));
   if (!f.has("world")) throw InputError(f.at("world") + ": required");
-  s.world = parseWorld(f.raw("world"), f.at("world"));
+  s.world = parseWorld(f.raw("world"), f.at("world"), profile.world);
   f.getList("passes", s.passes,
             [&profile](const json& j, const std::string& at) { return parsePass(j, at, profile.pass); });
   f.getList("lidars", s.lidars,

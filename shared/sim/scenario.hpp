@@ -54,6 +54,11 @@ struct WorldConfig {
   Range building_length_m{10.0, 35.0};
   Range building_gap_m{0.0, 14.0};
   Range building_setback_m{2.0, 10.0};    ///< from the wall to the facade
+  // On the bank tops (0 = none; the "river" profile sets them). Per 60 m stretch of bank, outside
+  // monotonous spans and bridges:
+  double tree_stretch_probability = 0.0;     ///< chance of a row of trees (canopies over the wall top)
+  double railing_stretch_probability = 0.0;  ///< chance of a railing along the wall top
+  double people_per_km = 0.0;                ///< people standing on the bank top, each there on some passes
 };
 
 struct StopConfig {

@@ -45,6 +45,15 @@ LidarConfig riverLidar() {
   return l;
 }
 
+/// A city river's banks: rows of trees over some wall tops, railings along many, people walking.
+WorldConfig riverBanks() {
+  WorldConfig w;
+  w.tree_stretch_probability = 0.35;
+  w.railing_stretch_probability = 0.5;
+  w.people_per_km = 15.0;
+  return w;
+}
+
 }  // namespace
 
 ScenarioProfile scenarioProfile(const std::string& name, const std::string& where) {
@@ -54,6 +63,7 @@ ScenarioProfile scenarioProfile(const std::string& name, const std::string& wher
     profile.gnss = riverReceiver();
     profile.pass = riverBoat();
     profile.lidar = riverLidar();
+    profile.world = riverBanks();
     return profile;
   }
   throw InputError(where + ": unknown profile '" + name + "' (easy or river)");

@@ -9,9 +9,10 @@
 namespace rivermap::sim {
 
 namespace {
-constexpr std::array<std::string_view, 11> kSurfaceNames = {
+constexpr std::array<std::string_view, 15> kSurfaceNames = {
     "wall", "stairs", "pier", "ladder", "pipe", "moored_boat", "building",
-    "bridge_deck", "bridge_pier", "expressway_deck", "expressway_pillar"};
+    "bridge_deck", "bridge_pier", "expressway_deck", "expressway_pillar",
+    "foliage", "tree_trunk", "railing", "person"};
 }
 
 std::string_view toString(SurfaceClass surface) { return kSurfaceNames[static_cast<size_t>(surface)]; }

@@ -14,9 +14,12 @@ namespace rivermap::sim {
 enum class SurfaceClass : std::uint8_t {
   kWall, kStairs, kPier, kLadder, kPipe, kMooredBoat, kBuilding,
   kBridgeDeck, kBridgePier, kExpresswayDeck, kExpresswayPillar,
+  kFoliage, kTreeTrunk, kRailing, kPerson,
 };
 std::string_view toString(SurfaceClass surface);
 bool parseSurfaceClass(std::string_view text, SurfaceClass& out);
+/// Foliage lets part of the beams through its gaps (the LiDAR model passes them on to what is behind).
+inline bool isFoliage(SurfaceClass s) { return s == SurfaceClass::kFoliage; }
 /// Decks are what take the sky away from a GNSS antenna ("cover").
 inline bool isDeck(SurfaceClass s) { return s == SurfaceClass::kBridgeDeck || s == SurfaceClass::kExpresswayDeck; }
 

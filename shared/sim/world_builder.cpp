@@ -19,7 +19,7 @@ constexpr double kStretch_m = 60.0;       // feature density is drawn per stretc
 class Builder {
  public:
   Builder(const ScenarioConfig& scenario)
-      : config_(scenario.world), rng_(scenario.worldSeed() * 7919u + 17u),
+      : config_(scenario.world), rng_(scenario.worldSeed() * 7919u + 17u), tops_rng_(scenario.worldSeed() * 104729u + 3u),
         water_m_(scenario.passes.empty() ? 0.0 : scenario.passes.front().water_level_m),
         pass_count_(static_cast<int>(scenario.passes.size())), passes_(scenario.passes) {}
 
@@ -36,6 +36,7 @@ class Builder {
       for (int side : {+1, -1}) {
         addBankFeatures(i, side);
         addBuildings(i, side);
+        addBankTops(i, side);
       }
     return std::move(world_);
   }
@@ -248,6 +249,64 @@ class Builder {
     }
   }
 
+  // Trees, railings and people on the bank tops, from a random stream of their own: a world without them
+  // keeps every other box where it was.
+  void addBankTops(size_t index, int side) {
+    const Reach& reach = world_.reaches[index];
+    const double length = reach.centerline.length_m();
+    const auto draw = [this](double a, double b) { return std::uniform_real_distribution<double>(a, b)(tops_rng_); };
+    const auto free = [&](double s) {
+      return !inSpans(world_.monotonous_banks, reach.name, s, 2.0) && !inSpans(world_.bridges, reach.name, s, 4.0) &&
+             !insideOtherWater(index, bankAt(reach, side, s).face, 2.0);
+    };
+    for (double stretch = 0.0; stretch < length; stretch += kStretch_m) {
+      const double end = std::min(stretch + kStretch_m, length);
+      const bool railing = draw(0.0, 1.0) < config_.railing_stretch_probability;
+      const bool trees = draw(0.0, 1.0) < config_.tree_stretch_probability;
+      for (double s = stretch + 1.0; railing && s < end; s += 2.0)
+        if (free(s)) addRailing(reach, side, s);
+      for (double s = stretch + draw(2.0, 8.0); trees && s < end; s += draw(7.0, 16.0))
+        if (free(s)) addTree(reach, side, s, draw);
+      const double expected_people = config_.people_per_km * (end - stretch) / 1000.0;
+      for (double u = draw(0.0, 1.0); u < expected_people; u += draw(0.5, 1.5)) {
+        const double s = draw(stretch, end);
+        if (free(s)) addPerson(reach, side, s, draw);
+      }
+    }
+  }
+
+  // A 2 m section of railing on the wall top: a post and the top rail.
+  void addRailing(const Reach& reach, int side, double s) {
+    const BankFrame b = bankAt(reach, side, s);
+    const double top = wallTop_m(reach, side, s);
+    const Eigen::Vector2d at = b.face - 0.15 * b.into_river;
+    addBox(at, top, top + 1.0, 0.03, 0.03, b.heading_rad, SurfaceClass::kRailing, 0.5f);
+    addBox(at + 1.0 * b.along, top + 0.95, top + 1.05, 1.02, 0.025, b.heading_rad, SurfaceClass::kRailing, 0.5f);
+  }
+
+  // A tree just behind the wall: a trunk and a canopy that overhangs the wall top.
+  template <typename Draw>
+  void addTree(const Reach& reach, int side, double s, Draw& draw) {
+    const BankFrame b = bankAt(reach, side, s);
+    const double top = wallTop_m(reach, side, s);
+    const double back = draw(0.8, 2.5), half_crown = draw(1.5, 3.0), base = top + draw(2.0, 3.0);
+    const Eigen::Vector2d at = b.face - back * b.into_river;
+    addBox(at, top, base, 0.15, 0.15, b.heading_rad, SurfaceClass::kTreeTrunk, 0.3f);
+    addBox(at, base, base + draw(3.0, 5.0), half_crown, half_crown, b.heading_rad, SurfaceClass::kFoliage, 0.35f);
+  }
+
+  // Someone on the bank top, there on some passes only.
+  template <typename Draw>
+  void addPerson(const Reach& reach, int side, double s, Draw& draw) {
+    const BankFrame b = bankAt(reach, side, s);
+    const double top = wallTop_m(reach, side, s);
+    PassMask passes = 0u;
+    for (int p = 0; p < pass_count_; ++p) passes |= draw(0.0, 1.0) < 0.5 ? (1u << p) : 0u;
+    if (passes == 0u) return;
+    addBox(b.face - draw(0.5, 3.0) * b.into_river, top, top + draw(1.55, 1.85), 0.25, 0.2, b.heading_rad + draw(0.0, 3.0),
+           SurfaceClass::kPerson, 0.4f, passes);
+  }
+
   void addBridge(const BridgeConfig& config) {
     const std::string name = "bridge " + std::to_string(world_.bridges.size() + 1);
     const Reach& reach = reachNamed(config.reach, name);
@@ -290,6 +349,7 @@ class Builder {
 
   const WorldConfig& config_;
   std::mt19937_64 rng_;
+  std::mt19937_64 tops_rng_;  ///< trees, railings, people
   double water_m_;
   int pass_count_;
   const std::vector<PassConfig>& passes_;

@@ -426,6 +426,29 @@ TEST_F(sim_lidar_model, AnOvertakingVesselIsSeenWhereItIsAtEachFiring) {
   EXPECT_NEAR(at_6s.y() - at_2s.y(), 20.0, 0.2);
 }
 
+// A canopy in front of a wall: about half the beams that reach it pass through its gaps to the wall behind.
+TEST_F(sim_lidar_model, FoliageLetsPartOfTheBeamsThroughToTheWallBehind) {
+  std::vector<Box> boxes = roomBoxes();
+  // A canopy 2 m thick, 3-7 m from the sensor's side, between it and the x = +kSide_m wall.
+  boxes.push_back(makeBox({4.0, 30.0, 3.0}, {1.0, 80.0, 6.0}, 0.0, SurfaceClass::kFoliage));
+  const RayCaster caster(boxes, 0);
+  LidarConfig config = cleanConfig();
+  const LidarModel model(config, caster, -25.0);  // the water far down: every low beam meets the walls
+  io::LidarCloud cloud;
+  model.scan(boat_, 1005.0, 3, cloud);
+  size_t on_canopy = 0, behind = 0;
+  for (const auto& c : check(config, 1005.0, cloud)) {
+    if (c.direction.x() < 0.3) continue;  // the beams towards the canopy side
+    const Eigen::Vector3d q = c.origin + c.range * c.direction;
+    if (q.z() < -9.0 || q.z() > 9.0) continue;  // under or over the canopy
+    if (std::abs(q.x() - 3.0) < 0.2) ++on_canopy;
+    if (std::abs(q.x() - kSide_m) < 0.2) ++behind;
+  }
+  std::printf("beams at the canopy: %zu stopped by it, %zu through to the wall behind\n", on_canopy, behind);
+  ASSERT_GT(on_canopy + behind, 1000u);
+  EXPECT_NEAR(static_cast<double>(behind) / static_cast<double>(on_canopy + behind), 0.5, 0.05);
+}
+
 TEST_F(sim_lidar_model, EmptyWorldGivesAnEmptyCloud) {
   const std::vector<Box> none;
   const RayCaster open(none, 0);

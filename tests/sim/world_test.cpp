@@ -234,6 +234,44 @@ TEST(sim_world, MooredBoatsMoveAndGoAwayAtTheConfiguredRates) {
   EXPECT_NEAR(removed / total, nav.moored_boats_removed_fraction, 0.06);
 }
 
+// The river profile's bank tops: trees (canopies over the wall tops), railings along them, people on some
+// passes only; none on monotonous spans or bridges; the rest of the world where it was without them.
+TEST(sim_world, BankTopsHoldTreesRailingsAndPeopleOutsideMonotonousSpans) {
+  ScenarioConfig river = loadScenario("tiny", "river");
+  const World with = buildWorld(river);
+  river.world.tree_stretch_probability = river.world.railing_stretch_probability = river.world.people_per_km = 0.0;
+  const World without = buildWorld(river);
+  std::map<SurfaceClass, size_t> count;
+  for (const auto& box : with.boxes) ++count[box.surface];
+  std::printf("tiny, river profile: %zu canopies, %zu trunks, %zu railing boxes, %zu people\n", count[SurfaceClass::kFoliage],
+              count[SurfaceClass::kTreeTrunk], count[SurfaceClass::kRailing], count[SurfaceClass::kPerson]);
+  EXPECT_GT(count[SurfaceClass::kFoliage], 5u);
+  EXPECT_EQ(count[SurfaceClass::kFoliage], count[SurfaceClass::kTreeTrunk]);
+  EXPECT_GT(count[SurfaceClass::kRailing], 50u);
+  EXPECT_GT(count[SurfaceClass::kPerson], 2u);
+  // The other boxes are those of the world without bank tops, in the same order.
+  std::vector<const Box*> others;
+  for (const auto& box : with.boxes)
+    if (box.surface != SurfaceClass::kFoliage && box.surface != SurfaceClass::kTreeTrunk &&
+        box.surface != SurfaceClass::kRailing && box.surface != SurfaceClass::kPerson)
+      others.push_back(&box);
+  ASSERT_EQ(others.size(), without.boxes.size());
+  for (size_t i = 0; i < others.size(); ++i) ASSERT_TRUE(others[i]->center_m == without.boxes[i].center_m) << i;
+  const Reach& reach = with.reaches[0];
+  for (const auto& box : with.boxes) {
+    const bool top_furniture = box.surface == SurfaceClass::kFoliage || box.surface == SurfaceClass::kRailing ||
+                               box.surface == SurfaceClass::kPerson || box.surface == SurfaceClass::kTreeTrunk;
+    if (!top_furniture) continue;
+    const double s = reach.centerline.project(box.center_m.head<2>());
+    for (const auto& span : with.monotonous_banks) EXPECT_FALSE(s > span.s_begin_m && s < span.s_end_m) << toString(box.surface);
+    for (const auto& span : with.bridges) EXPECT_FALSE(s > span.s_begin_m - 2.0 && s < span.s_end_m + 2.0);
+    EXPECT_GT(bottom(box), river.passes[0].water_level_m + 2.9) << "on the bank top, above the 3-4 m walls";
+    if (box.surface == SurfaceClass::kPerson) {
+      EXPECT_NE(box.passes, kAllPasses) << "people come and go";
+    }
+  }
+}
+
 TEST(sim_world, BuildingIsDeterministic) {
   const ScenarioConfig scenario = loadScenario("tiny");
   const World a = buildWorld(scenario), b = buildWorld(scenario);

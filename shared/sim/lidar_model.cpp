@@ -33,6 +33,17 @@ LidarModel::LidarModel(const LidarConfig& config, const RayCaster& caster, const
       steps_(static_cast<std::size_t>(std::lround(360.0 / azimuthStep_deg(config)))),
       T_body_sensor_(T_body_sensor_true) {}
 
+bool LidarModel::weakReturnLost(double range_m, float intensity, std::mt19937_64& rng) const {
+  if (config_.range_dropout_fraction <= 0.0) return false;  // no draw: the other returns keep their noise
+  // A return's signal falls with the square of the range and with the surface's reflectance at that angle
+  // (the intensity): a wall of reflectance 0.35 seen face on at the maximum range is lost with the configured
+  // fraction, darker, more oblique or farther ones more often, near ones almost never.
+  const double reflectance = std::max(0.05, static_cast<double>(intensity) / 255.0);
+  const double range_share = range_m / config_.max_range_m;
+  const double weakness = std::min(1.0, range_share * range_share * 0.35 / reflectance);
+  return std::uniform_real_distribution<double>(0.0, 1.0)(rng) < config_.range_dropout_fraction * weakness;
+}
+
 double LidarModel::waterReturnProbability(double direction_z) const {
   if (!water_.returns) return 0.0;
   if (!config_.water_grazing_falloff) return config_.water_return_probability;
@@ -118,7 +129,7 @@ ScanCounts LidarModel::fire(const BoatTrajectory& boat, double stamp_s, std::uin
         ++counts.mixed_pixels;
       }
       if (range <= 0.0) continue;
-      if (unit(rng) < config_.dropout_fraction) {
+      if (unit(rng) < config_.dropout_fraction || weakReturnLost(range, intensity, rng)) {
         ++counts.dropped;
         continue;
       }

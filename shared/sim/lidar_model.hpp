@@ -4,6 +4,7 @@
 // edges, rare water returns near the boat (on waves, fewer at grazing angles), other vessels where they are
 // at each firing. Points are written in the sensor frame at their firing time.
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "shared/io/lidar_pcd.hpp"
@@ -62,6 +63,7 @@ class LidarModel {
   Eigen::Isometry3d T_body_sensor_;
 
   double waterReturnProbability(double direction_z) const;
+  bool weakReturnLost(double range_m, float intensity, std::mt19937_64& rng) const;
   template <typename OnReturn>
   ScanCounts fire(const BoatTrajectory& boat, double stamp_s, std::uint64_t seed, OnReturn&& on_return) const;
 };

@@ -285,7 +285,8 @@ LidarConfig parseLidar(const json& j, const std::string& where, LidarConfig l) {
   const Fields f(j, where, {"name", "model", "enabled", "T_body_sensor", "rate_hz", "azimuth_step_deg", "max_range_m",
                             "min_range_m", "range_noise_m", "dropout_fraction", "spike_fraction",
                             "mixed_pixel_probability", "water_return_probability", "water_return_max_range_m",
-                            "water_grazing_falloff", "mounting_error_deg", "mounting_error_m"});
+                            "water_grazing_falloff", "range_dropout_fraction", "mounting_error_deg",
+                            "mounting_error_m"});
   f.get("name", l.name);
   f.get("model", l.model);
   f.get("enabled", l.enabled);
@@ -301,6 +302,9 @@ LidarConfig parseLidar(const json& j, const std::string& where, LidarConfig l) {
   f.get("water_return_probability", l.water_return_probability);
   f.get("water_return_max_range_m", l.water_return_max_range_m);
   f.get("water_grazing_falloff", l.water_grazing_falloff);
+  f.get("range_dropout_fraction", l.range_dropout_fraction);
+  if (l.range_dropout_fraction < 0.0 || l.range_dropout_fraction > 1.0)
+    throw InputError(f.at("range_dropout_fraction") + ": must be in [0, 1]");
   f.get("mounting_error_deg", l.mounting_error_deg);
   f.get("mounting_error_m", l.mounting_error_m);
   if (l.mounting_error_deg < 0.0 || l.mounting_error_deg > 10.0 || l.mounting_error_m < 0.0 || l.mounting_error_m > 1.0)

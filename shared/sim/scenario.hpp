@@ -129,6 +129,9 @@ struct LidarConfig {
   double min_range_m = 1.0;
   double range_noise_m = 0.03;       ///< 1-sigma
   double dropout_fraction = 0.01;    ///< returns lost at random
+  /// Weak returns lost: far, dark or oblique ones; this fraction for a 0.35-reflectance wall face on at
+  /// max_range_m, scaled by (range / max range)^2 * 0.35 / reflectance (at most 1).
+  double range_dropout_fraction = 0.0;
   double spike_fraction = 0.001;     ///< returns at a random range along the beam
   double mixed_pixel_probability = 0.3;  ///< at a range jump > 0.5 m, chance of a point between the two
   double water_return_probability = 0.03;

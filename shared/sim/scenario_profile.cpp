@@ -42,6 +42,7 @@ LidarConfig riverLidar() {
   l.mounting_error_deg = 0.2;
   l.mounting_error_m = 0.02;
   l.water_grazing_falloff = true;
+  l.range_dropout_fraction = 0.5;
   return l;
 }
 

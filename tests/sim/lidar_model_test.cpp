@@ -449,6 +449,32 @@ TEST_F(sim_lidar_model, FoliageLetsPartOfTheBeamsThroughToTheWallBehind) {
   EXPECT_NEAR(static_cast<double>(behind) / static_cast<double>(on_canopy + behind), 0.5, 0.05);
 }
 
+// Weak returns: the far end wall (about 95 m) loses a share of its returns that the near side walls (10 m) do not.
+TEST_F(sim_lidar_model, FarAndDarkReturnsAreLostMoreOften) {
+  LidarConfig config = cleanConfig();
+  const auto wallCounts = [&](double range_dropout) {
+    config.range_dropout_fraction = range_dropout;
+    const LidarModel model(config, caster_, -25.0);
+    io::LidarCloud cloud;
+    model.scan(boat_, 1005.0, 3, cloud);
+    std::pair<double, double> near_far{0.0, 0.0};
+    for (const auto& c : check(config, 1005.0, cloud)) {
+      const Eigen::Vector3d q = c.origin + c.range * c.direction;
+      if (std::abs(std::abs(q.x()) - kSide_m) < 0.2 && c.range < 15.0) near_far.first += 1.0;
+      if (std::abs(q.y() - kAhead_m) < 0.2) near_far.second += 1.0;
+    }
+    return near_far;
+  };
+  const auto all = wallCounts(0.0), weak = wallCounts(1.0);
+  // The end wall at ~95 m of 200, reflectance 0.3 x (0.3 + 0.7 cos): about a quarter to a third lost.
+  const double far_kept = weak.second / all.second, near_kept = weak.first / all.first;
+  std::printf("kept with weak-return loss: side walls within 15 m %.3f, end wall %.3f\n", near_kept, far_kept);
+  ASSERT_GT(all.second, 1000.0);
+  EXPECT_GT(near_kept, 0.98);
+  EXPECT_GT(far_kept, 0.55);
+  EXPECT_LT(far_kept, 0.85);
+}
+
 TEST_F(sim_lidar_model, EmptyWorldGivesAnEmptyCloud) {
   const std::vector<Box> none;
   const RayCaster open(none, 0);

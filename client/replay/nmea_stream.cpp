@@ -6,8 +6,9 @@
 
 namespace rivermap::replay {
 
-NmeaStream::NmeaStream(const std::filesystem::path& log) {
-  for (auto& line : readStampedNmeaLines(log)) lines_.push_back({line.stamp_s, std::move(line.text) + "\r\n"});
+NmeaStream::NmeaStream(const std::filesystem::path& log, double latency_s) {
+  for (auto& line : readStampedNmeaLines(log))
+    lines_.push_back({line.stamp_s + latency_s, std::move(line.text) + "\r\n"});
 }
 
 bool NmeaStream::next(TimedMessage& out) {

@@ -1,6 +1,6 @@
 #pragma once
 // A GNSS receiver's NMEA log as a stream of lines, each ended by CR LF as a receiver sends them and stamped by
-// readStampedNmeaLines (its own time of day on the log's date).
+// readStampedNmeaLines (its own time of day on the log's date), plus the receiver's output latency.
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -13,7 +13,9 @@ namespace rivermap::replay {
 class NmeaStream : public MessageStream {
  public:
   /// Reads the whole log (a few MB per hour); throws InputError naming the file (readStampedNmeaLines).
-  explicit NmeaStream(const std::filesystem::path& log);
+  /// `latency_s`: each line goes out this long after its epoch's time, as a receiver sends an epoch once it
+  /// has computed it (50-150 ms on real receivers); the sentences keep their epoch time.
+  explicit NmeaStream(const std::filesystem::path& log, double latency_s = 0.0);
 
   bool next(TimedMessage& out) override;
   void seekBefore(double stamp_s) override;

@@ -1,5 +1,7 @@
 #include "client/replay/replay_session.hpp"
 
+#include <cmath>
+
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -93,10 +95,13 @@ void ReplaySession::addLidars(std::vector<LidarSource> lidars, const ReplayConfi
 void ReplaySession::addGnss(const std::filesystem::path& log, const ReplayConfig& config,
                             std::vector<PlayedStream>& streams, std::vector<LoopedStream::Opener>& openers) {
   if (log.empty()) throw InputError("--nmea-pty / --nmea-udp: no NMEA log to play (give a pass folder or --nmea)");
-  auto first = std::make_shared<std::unique_ptr<NmeaStream>>(std::make_unique<NmeaStream>(log));  // read (and checked) now
-  openers.push_back([log, first]() -> std::unique_ptr<MessageStream> {
+  if (config.gnss_latency_s < 0.0 || config.gnss_latency_s > 1.0)
+    throw InputError("--gnss-latency-ms: must be in [0, 1000], got " + std::to_string(config.gnss_latency_s * 1e3));
+  const double latency_s = config.gnss_latency_s;
+  auto first = std::make_shared<std::unique_ptr<NmeaStream>>(std::make_unique<NmeaStream>(log, latency_s));  // read now
+  openers.push_back([log, first, latency_s]() -> std::unique_ptr<MessageStream> {
     if (*first) return std::move(*first);
-    return std::make_unique<NmeaStream>(log);
+    return std::make_unique<NmeaStream>(log, latency_s);
   });
   PlayedStream gnss{kGnssStreamName, log.string(), nullptr, {}};
   if (!config.nmea_pty.empty()) {
@@ -114,7 +119,9 @@ void ReplaySession::addGnss(const std::filesystem::path& log, const ReplayConfig
   }
   std::string targets;
   for (const auto* sink : gnss.sinks) targets += (targets.empty() ? "" : ", ") + sink->describe();
-  plan_.push_back(kGnssStreamName + ": " + log.string() + " -> " + targets + " (NMEA lines)");
+  const std::string latency =
+      latency_s > 0.0 ? ", " + std::to_string(static_cast<int>(std::lround(latency_s * 1e3))) + " ms after their epoch" : "";
+  plan_.push_back(kGnssStreamName + ": " + log.string() + " -> " + targets + " (NMEA lines" + latency + ")");
   streams.push_back(std::move(gnss));
 }
 

@@ -27,6 +27,7 @@ struct ReplayConfig {
   int port_offset = 0;                   ///< added to every LiDAR port
   std::filesystem::path nmea_pty;        ///< symlink to a pty that gets the NMEA lines; "" = none
   std::optional<HostPort> nmea_udp;      ///< UDP destination of the NMEA lines
+  double gnss_latency_s = 0.0;           ///< the NMEA lines go out this long after their epoch
   PlaySettings play;
   FaultSettings faults;
   std::size_t loops = 1;                 ///< play everything this many times on a clock that runs on

@@ -12,6 +12,7 @@
 #include "client/replay/looped_stream.hpp"
 #include "client/replay/nmea_time_shift.hpp"
 #include "client/replay/nmea_line_stamps.hpp"
+#include "client/replay/nmea_stream.hpp"
 #include "client/replay/replay_options.hpp"
 #include "client/replay/replay_sources.hpp"
 #include "client/replay/stream_player.hpp"
@@ -145,6 +146,21 @@ TEST_F(replay_NmeaLineStamps, LinesOfAPassCarryTheirEpochsStamps) {
   ASSERT_EQ(lines.size(), 3 * fixes.size());  // GGA, RMC, GST per epoch
   for (std::size_t i = 0; i < lines.size(); ++i)
     EXPECT_NEAR(lines[i].stamp_s, fixes[i / 3].stamp_s, 1e-6) << lines[i].text;
+}
+
+// A receiver's output latency: every line of an epoch goes out that long after the epoch, its text unchanged.
+TEST_F(replay_NmeaLineStamps, ALatencyDelaysEveryLineAndLeavesItsText) {
+  const auto pass = test::generateTinyPass(path("sim"), 2.0, false);
+  const auto lines = readStampedNmeaLines(pass / "gnss" / "gnss.nmea");
+  NmeaStream stream(pass / "gnss" / "gnss.nmea", 0.12);
+  TimedMessage message;
+  std::size_t i = 0;
+  for (; stream.next(message); ++i) {
+    ASSERT_LT(i, lines.size());
+    EXPECT_NEAR(message.stamp_s, lines[i].stamp_s + 0.12, 1e-9);
+    EXPECT_EQ(std::string(reinterpret_cast<const char*>(message.data), message.size), lines[i].text + "\r\n");
+  }
+  EXPECT_EQ(i, lines.size());
 }
 
 class replay_CaptureStream : public rivermap::test::TempDirTest {};

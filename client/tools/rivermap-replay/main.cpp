@@ -59,6 +59,7 @@ void handleStopSignals() {
 struct Specs {
   std::vector<std::string> lidars, lidar_silences, gnss_silences, clock_jumps;
   std::string nmea_udp;
+  double gnss_latency_ms = 0.0;
 };
 
 void addOptions(CLI::App& app, ReplayConfig& c, Specs& s) {
@@ -69,6 +70,10 @@ void addOptions(CLI::App& app, ReplayConfig& c, Specs& s) {
   app.add_option("--nmea", c.nmea_log, "NMEA log to play instead of the pass's gnss log");
   app.add_option("--nmea-pty", c.nmea_pty, "make PATH a symlink to a pty that gets the NMEA lines (a serial port)");
   app.add_option("--nmea-udp", s.nmea_udp, "HOST:PORT: also send each NMEA line as a UDP datagram");
+  app.add_option("--gnss-latency-ms", s.gnss_latency_ms,
+                 "send each NMEA line this long after its epoch's time, as a receiver does once it has computed the "
+                 "epoch (50-150 ms on real receivers; 0: at the epoch's time)")
+      ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--host", c.host, "where LiDAR packets go (IPv4 address or name; broadcast allowed)")
       ->capture_default_str();
   app.add_option("--port-offset", c.port_offset, "added to every LiDAR port (several boats on one machine)");
@@ -98,6 +103,7 @@ void applySpecs(const Specs& s, ReplayConfig& c) {
   for (const auto& spec : s.gnss_silences) c.faults.silences.push_back(parseGnssSilence(spec));
   for (const auto& spec : s.clock_jumps) c.faults.clock_jumps.push_back(parseClockJump(spec));
   if (!s.nmea_udp.empty()) c.nmea_udp = parseHostPort(s.nmea_udp, "--nmea-udp");
+  c.gnss_latency_s = s.gnss_latency_ms * 1e-3;
 }
 
 }  // namespace

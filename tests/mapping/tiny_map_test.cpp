@@ -71,10 +71,13 @@ TEST(mapping_tiny, AdjustedTrajectoryMapCarriesItsPoseErrors) {
   EXPECT_EQ(m.passes[0].trajectory, fs::weakly_canonical(kAdjusted).string());
   EXPECT_LT(m.passes[0].sweeps_used, m.passes[0].sweeps_total);  // the run starts at the first FIX baseline
   const MapAccuracy a = evaluateMapFolder(kMaps / "tiny_adjusted");
-  // The tiny survey's adjusted trajectory moves a lot with small changes (docs/odometry.md: overall ATE
-  // 0.23-1.05 m over sampling seeds); measured here: median 0.11 m. The bound catches a broken integration
-  // (metres), not the odometry's accuracy.
-  EXPECT_LT(a.overall.stats.median_m, 0.5);
+  // The product chain's map (from the least-squares trajectory of tests/odometry's regression run): measured
+  // 2026-12-20 median 1.15 cm overall, p90 2.5 cm; by section 0.9 (open sky), 2.1 (short cover), 1.3 (long
+  // cover), 0.6 cm (monotonous). Gated about 30 % above, so a trajectory or deskew regression of a few
+  // millimetres fails.
+  EXPECT_LT(a.overall.stats.median_m, 0.015);
+  EXPECT_LT(a.overall.stats.p90_m, 0.033);
+  for (const auto& section : a.sections) EXPECT_LT(section.stats.median_m, 0.027) << section.name;
 }
 
 // ------------------------------------------------------------------------------------ Autoware's metadata

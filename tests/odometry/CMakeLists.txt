@@ -26,11 +26,10 @@ add_test(NAME odometry_cli_help COMMAND $<TARGET_FILE:rivermap-odometry> --help)
 set_tests_properties(odometry_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "gnss-slam.*conventional.*--paper.*--adjusted")
 
 # Regression gates on the tiny survey: the whole GNSS/SLAM chain (simulator -> odometry -> least squares and
-# the paper's offline method -> evaluation). Measured 2026-12-17 (water plane in the odometry, translation
-# edges 0.05 m/m in the adjustment, the start settling), sampling seeds 1-4: adjusted 0.025-0.026 m overall,
-# 0.013-0.014 m short cover, 0.019-0.022 m long cover, 0.025 m vertical; the paper's method 0.027 /
-# 0.014-0.016 / 0.017-0.020 / 0.051 m.
-# The bounds sit about 2 cm above. docs/odometry.md has the figures and the issue's targets.
+# the paper's offline method -> evaluation). Measured 2026-12-20 (the boat's wander no longer stepping
+# sideways): adjusted 0.026 m overall, 0.017 m short cover, 0.022 m long cover, 0.025 m vertical; the paper's
+# method 0.027 / 0.021 / 0.018 / 0.051 m (2026-12-17, sampling seeds 1-4: within 2 mm of these). The bounds
+# sit about 25 % above, so a regression of a few millimetres fails. docs/odometry.md has the targets.
 set(_tiny "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny")
 # Both passes: the service tests (tests/service) build a map from this survey and sail the navigation pass.
 add_test(NAME odometry_regression_tiny_data
@@ -48,7 +47,7 @@ foreach(trajectory adjusted paper)
   set_tests_properties(odometry_regression_tiny_eval_${trajectory} PROPERTIES
     FIXTURES_REQUIRED odometry_regression_run FIXTURES_SETUP odometry_regression_${trajectory})
 endforeach()
-set(_adjusted_gates "all:horizontal:0.045;short_cover:horizontal:0.035;long_cover:horizontal:0.04;all:vertical:0.045")
+set(_adjusted_gates "all:horizontal:0.032;short_cover:horizontal:0.022;long_cover:horizontal:0.028;all:vertical:0.031")
 add_test(NAME odometry_regression_tiny_adjusted
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/adjusted.json
           "-DCHECKS=${_adjusted_gates}"
@@ -56,9 +55,32 @@ add_test(NAME odometry_regression_tiny_adjusted
 set_tests_properties(odometry_regression_tiny_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_adjusted)
 add_test(NAME odometry_regression_tiny_paper
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/paper.json
-          "-DCHECKS=all:horizontal:0.05;short_cover:horizontal:0.035;long_cover:horizontal:0.04;all:vertical:0.07"
+          "-DCHECKS=all:horizontal:0.034;short_cover:horizontal:0.027;long_cover:horizontal:0.024;all:vertical:0.064"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_tiny_paper PROPERTIES FIXTURES_REQUIRED odometry_regression_paper)
+# The same chain on a second world and the harder profile: tiny in the river profile, world seed 2, sampling
+# seed 1002 (deploy/figures' run tiny-river-w2, docs/figures.md). Measured 2026-12-20: 0.039 m overall, 0.046
+# short cover, 0.043 long cover, 0.032 vertical; gated about 20 % above.
+set(_river "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny_river_w2")
+add_test(NAME odometry_regression_river_data
+  COMMAND rivermap-sim --scenario tiny --profile river --world-seed 2 --seed 1002 --pass survey -o "${_river}")
+set_tests_properties(odometry_regression_river_data PROPERTIES FIXTURES_SETUP odometry_regression_river
+  PASS_REGULAR_EXPRESSION "profile river, seed 1002, world seed 2")
+add_test(NAME odometry_regression_river_run
+  COMMAND rivermap-odometry "${_river}/survey" -o "${_river}/gnss_slam.tum" --adjusted "${_river}/adjusted.tum")
+set_tests_properties(odometry_regression_river_run PROPERTIES FIXTURES_REQUIRED odometry_regression_river
+  FIXTURES_SETUP odometry_regression_river_run)
+add_test(NAME odometry_regression_river_eval
+  COMMAND rivermap-eval --gt "${_river}/survey/ground_truth/T_map_vlp32c.tum" --est "${_river}/adjusted.tum"
+          --labels "${_river}/survey/labels.csv" --json "${_river}/adjusted.json")
+set_tests_properties(odometry_regression_river_eval PROPERTIES FIXTURES_REQUIRED odometry_regression_river_run
+  FIXTURES_SETUP odometry_regression_river_eval)
+add_test(NAME odometry_regression_river_adjusted
+  COMMAND ${CMAKE_COMMAND} -DREPORT=${_river}/adjusted.json
+          "-DCHECKS=all:horizontal:0.047;short_cover:horizontal:0.055;long_cover:horizontal:0.052;all:vertical:0.039"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
+set_tests_properties(odometry_regression_river_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_river_eval)
+
 # --from-odometry re-runs the adjustment from the written odom-frame poses (TUM precision): the same gates hold.
 add_test(NAME odometry_cli_from_odometry
   COMMAND rivermap-odometry "${_tiny}/survey" --from-odometry "${_tiny}/odom.tum" --adjusted "${_tiny}/adjusted_again.tum")

@@ -59,7 +59,7 @@ add_test(NAME odometry_regression_tiny_paper
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_tiny_paper PROPERTIES FIXTURES_REQUIRED odometry_regression_paper)
 # The same chain on a second world and the harder profile: tiny in the river profile, world seed 2, sampling
-# seed 1002 (deploy/figures' run tiny-river-w2, docs/figures.md). Measured 2026-12-20: 0.039 m overall, 0.046
+# seed 1002 (deploy/figures' run tiny-river-w2, docs/figures.md). Measured 2026-12-20: 0.039 m overall, 0.043
 # short cover, 0.043 long cover, 0.032 vertical; gated about 20 % above.
 set(_river "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny_river_w2")
 add_test(NAME odometry_regression_river_data

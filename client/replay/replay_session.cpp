@@ -95,7 +95,7 @@ void ReplaySession::addLidars(std::vector<LidarSource> lidars, const ReplayConfi
 void ReplaySession::addGnss(const std::filesystem::path& log, const ReplayConfig& config,
                             std::vector<PlayedStream>& streams, std::vector<LoopedStream::Opener>& openers) {
   if (log.empty()) throw InputError("--nmea-pty / --nmea-udp: no NMEA log to play (give a pass folder or --nmea)");
-  if (config.gnss_latency_s < 0.0 || config.gnss_latency_s > 1.0)
+  if (!(config.gnss_latency_s >= 0.0 && config.gnss_latency_s <= 1.0))  // NaN too
     throw InputError("--gnss-latency-ms: must be in [0, 1000], got " + std::to_string(config.gnss_latency_s * 1e3));
   const double latency_s = config.gnss_latency_s;
   auto first = std::make_shared<std::unique_ptr<NmeaStream>>(std::make_unique<NmeaStream>(log, latency_s));  // read now

@@ -51,9 +51,9 @@ struct ShortWaves {
 
 double Route::widthAt(double s_m) const {
   if (width_m.empty()) return 0.0;
-  if (width_m.size() == 1) return width_m[0];
+  const double step = width_m.size() > 1 ? path.length_m() / static_cast<double>(width_m.size() - 1) : 0.0;
+  if (!(step > 0.0) || !std::isfinite(s_m)) return width_m[0];
   // Interpolated: the wander is a fraction of the width, so a width that stepped would step the boat sideways.
-  const double step = path.length_m() / static_cast<double>(width_m.size() - 1);
   const double u = std::clamp(s_m / step, 0.0, static_cast<double>(width_m.size() - 1));
   const size_t i = std::min(width_m.size() - 2, static_cast<size_t>(u));
   return width_m[i] + (u - static_cast<double>(i)) * (width_m[i + 1] - width_m[i]);

@@ -87,9 +87,10 @@ ScanCounts LidarModel::fire(const BoatTrajectory& boat, double stamp_s, std::uin
       // Foliage lets part of the beams through its gaps, on to whatever is behind (the canopy box is left from
       // inside, so the next cast starts beyond it).
       const double limit_m = reaches_water ? t_water : config_.max_range_m;
-      for (int k = 0; solid && k < 3 && isFoliage(caster_.boxes()[static_cast<std::size_t>(hit.box)].surface) &&
-                      unit(rng) < kFoliageGapFraction;
-           ++k) {
+      for (int through = 0; solid && through < 3 &&
+                            isFoliage(caster_.boxes()[static_cast<std::size_t>(hit.box)].surface) &&
+                            unit(rng) < kFoliageGapFraction;
+           ++through) {
         const double entered_m = hit.range_m + 1e-3;
         RayHit beyond;
         solid = caster_.cast(origin + entered_m * d_map, d_map, limit_m - entered_m, beyond);

@@ -12,7 +12,8 @@ namespace {
 Eigen::Vector3d randomUnit(std::mt19937_64& rng) {
   std::normal_distribution<double> normal(0.0, 1.0);
   Eigen::Vector3d v;
-  do v = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+  do
+    for (int a = 0; a < 3; ++a) v[a] = normal(rng);  // one draw per statement: argument order is the compiler's
   while (v.norm() < 1e-6);
   return v.normalized();
 }

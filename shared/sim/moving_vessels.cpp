@@ -37,8 +37,9 @@ Box MovingVessels::hullAt(std::size_t index, double t_s) const {
   const Polyline& line = v.reach->centerline;
   Box hull;
   hull.center_m.head<2>() = line.pointAt(s) + c.lateral_m * line.normalAt(s);
-  hull.center_m.z() = water_level_m_ + 0.5 * c.height_m - kDraft_m;
-  hull.half_extents_m = Eigen::Vector3d(0.5 * c.length_m, 0.5 * c.beam_m, 0.5 * c.height_m);
+  // height_m above the water, the draft below it.
+  hull.center_m.z() = water_level_m_ + 0.5 * (c.height_m - kDraft_m);
+  hull.half_extents_m = Eigen::Vector3d(0.5 * c.length_m, 0.5 * c.beam_m, 0.5 * (c.height_m + kDraft_m));
   hull.yaw_rad = line.headingAt(s) + (direction < 0.0 ? M_PI : 0.0);
   hull.surface = SurfaceClass::kMooredBoat;  // the same hull material
   return hull;

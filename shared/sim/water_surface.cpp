@@ -21,10 +21,11 @@ double WaterSurface::heightAt(const Eigen::Vector2d& xy_m, double t_s) const {
   double eta = 0.0;
   for (const WaveTrain& w : kTrains) {
     const double k = 2.0 * M_PI / w.length_m;
-    const double omega = std::sqrt(kGravity_mps2 * k);  // deep water
+    const double period_s = 2.0 * M_PI / std::sqrt(kGravity_mps2 * k);  // deep water
     const double along = std::cos(w.direction_rad) * xy_m.x() + std::sin(w.direction_rad) * xy_m.y();
-    // t is UTC seconds: take it modulo a long period so the phase keeps its precision.
-    eta += w.share * std::sin(k * along - omega * std::fmod(t_s, 3600.0) + w.phase_rad);
+    // t is UTC seconds (1.7e9): the phase in whole periods is dropped before it loses its precision.
+    const double cycles = std::fmod(t_s / period_s, 1.0);
+    eta += w.share * std::sin(k * along - 2.0 * M_PI * cycles + w.phase_rad);
   }
   return level_m + 0.5 * wave_height_m * eta;
 }

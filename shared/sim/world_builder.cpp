@@ -263,8 +263,8 @@ class Builder {
       const double end = std::min(stretch + kStretch_m, length);
       const bool railing = draw(0.0, 1.0) < config_.railing_stretch_probability;
       const bool trees = draw(0.0, 1.0) < config_.tree_stretch_probability;
-      for (double s = stretch + 1.0; railing && s < end; s += 2.0)
-        if (free(s)) addRailing(reach, side, s);
+      for (double s = stretch + 1.0; railing && s + 2.0 < length; s += 2.0)  // a section spans [s, s + 2]
+        if (s < end && free(s) && free(s + 2.0)) addRailing(reach, side, s);
       for (double s = stretch + draw(2.0, 8.0); trees && s < end; s += draw(7.0, 16.0))
         if (free(s)) addTree(reach, side, s, draw);
       const double expected_people = config_.people_per_km * (end - stretch) / 1000.0;
@@ -303,8 +303,12 @@ class Builder {
     PassMask passes = 0u;
     for (int p = 0; p < pass_count_; ++p) passes |= draw(0.0, 1.0) < 0.5 ? (1u << p) : 0u;
     if (passes == 0u) return;
-    addBox(b.face - draw(0.5, 3.0) * b.into_river, top, top + draw(1.55, 1.85), 0.25, 0.2, b.heading_rad + draw(0.0, 3.0),
-           SurfaceClass::kPerson, 0.4f, passes);
+    // One draw per statement: the order of a call's arguments is up to the compiler.
+    const double back = draw(0.5, 3.0);
+    const double height = draw(1.55, 1.85);
+    const double turn = draw(0.0, 3.0);
+    addBox(b.face - back * b.into_river, top, top + height, 0.25, 0.2, b.heading_rad + turn, SurfaceClass::kPerson, 0.4f,
+           passes);
   }
 
   void addBridge(const BridgeConfig& config) {

@@ -77,6 +77,17 @@ TEST(sim_gnss_behaviour, EasyProfileIsTheReceiverNoiseAlone) {
             std::string::npos);
 }
 
+TEST(sim_gnss_behaviour, MultipathExposureRisesFromOpenSkyToACanyon) {
+  // 0 while at most 15 % of the constellation is hidden, then linear to 1 at 60 % hidden.
+  EXPECT_EQ(multipathExposure(24, 24), 0.0);
+  EXPECT_EQ(multipathExposure(21, 24), 0.0);                   // 12.5 % hidden
+  EXPECT_NEAR(multipathExposure(18, 24), (0.25 - 0.15) / 0.45, 1e-12);
+  EXPECT_NEAR(multipathExposure(12, 24), (0.5 - 0.15) / 0.45, 1e-12);
+  EXPECT_EQ(multipathExposure(9, 24), 1.0);                    // 62.5 % hidden
+  EXPECT_EQ(multipathExposure(0, 24), 1.0);
+  EXPECT_EQ(multipathExposure(0, 0), 0.0);                     // no constellation: nothing to reflect
+}
+
 /// A long straight river between low buildings: open sky almost throughout.
 const char* kOpenRiver = R"({
   "name": "open_river", "seed": 5,

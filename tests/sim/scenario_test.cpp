@@ -42,6 +42,11 @@ TEST(sim_scenario, NamedScenariosLoad) {
   EXPECT_DOUBLE_EQ(starts.passes[0].start_speed_kn, 0.0);
   EXPECT_DOUBLE_EQ(starts.passes[0].rest_s, 5.0);
   EXPECT_DOUBLE_EQ(starts.passes[3].crab_deg[1], 5.0);
+  const ScenarioConfig canal = loadScenario("canal");
+  ASSERT_EQ(canal.world.expressways.size(), 1u);
+  EXPECT_GE(canal.world.expressways[0].s_end_m - canal.world.expressways[0].s_begin_m, 800.0) << "a very long cover";
+  ASSERT_EQ(canal.world.monotonous.size(), 1u);
+  EXPECT_TRUE(canal.world.monotonous[0].bare);
   // The minimal text is valid (so the mistakes below are the only problem).
   EXPECT_NO_THROW(parseScenarioJson(scenarioWith(""), "t.json"));
 }

@@ -258,6 +258,8 @@ TEST(sim_world, BankTopsHoldTreesRailingsAndPeopleOutsideMonotonousSpans) {
   ASSERT_EQ(others.size(), without.boxes.size());
   for (size_t i = 0; i < others.size(); ++i) ASSERT_TRUE(others[i]->center_m == without.boxes[i].center_m) << i;
   const Reach& reach = with.reaches[0];
+  const PassMask every_pass = (1u << river.passes.size()) - 1u;
+  size_t away = 0;
   for (const auto& box : with.boxes) {
     const bool top_furniture = box.surface == SurfaceClass::kFoliage || box.surface == SurfaceClass::kRailing ||
                                box.surface == SurfaceClass::kPerson || box.surface == SurfaceClass::kTreeTrunk;
@@ -267,9 +269,11 @@ TEST(sim_world, BankTopsHoldTreesRailingsAndPeopleOutsideMonotonousSpans) {
     for (const auto& span : with.bridges) EXPECT_FALSE(s > span.s_begin_m - 2.0 && s < span.s_end_m + 2.0);
     EXPECT_GT(bottom(box), river.passes[0].water_level_m + 2.9) << "on the bank top, above the 3-4 m walls";
     if (box.surface == SurfaceClass::kPerson) {
-      EXPECT_NE(box.passes, kAllPasses) << "people come and go";
+      EXPECT_NE(box.passes & every_pass, 0u) << "there on some pass";
+      away += (box.passes & every_pass) != every_pass ? 1 : 0;
     }
   }
+  EXPECT_GT(away, 0u) << "people come and go: someone is missing from a pass";
 }
 
 TEST(sim_world, BuildingIsDeterministic) {

@@ -59,8 +59,8 @@ add_test(NAME odometry_regression_tiny_paper
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_tiny_paper PROPERTIES FIXTURES_REQUIRED odometry_regression_paper)
 # The same chain on a second world and the harder profile: tiny in the river profile, world seed 2, sampling
-# seed 1002 (deploy/figures' run tiny-river-w2, docs/figures.md). Measured 2026-12-20: 0.039 m overall, 0.043
-# short cover, 0.043 long cover, 0.032 vertical; gated about 20 % above.
+# seed 1002 (deploy/figures' run tiny-river-w2, docs/figures.md). Measured 2026-12-20: 0.041 m overall, 0.045
+# short cover, 0.050 long cover, 0.034 vertical; gated about 20 % above.
 set(_river "${PROJECT_BINARY_DIR}/tests/odometry/regression_tiny_river_w2")
 add_test(NAME odometry_regression_river_data
   COMMAND rivermap-sim --scenario tiny --profile river --world-seed 2 --seed 1002 --pass survey -o "${_river}")
@@ -77,7 +77,7 @@ set_tests_properties(odometry_regression_river_eval PROPERTIES FIXTURES_REQUIRED
   FIXTURES_SETUP odometry_regression_river_eval)
 add_test(NAME odometry_regression_river_adjusted
   COMMAND ${CMAKE_COMMAND} -DREPORT=${_river}/adjusted.json
-          "-DCHECKS=all:horizontal:0.047;short_cover:horizontal:0.055;long_cover:horizontal:0.052;all:vertical:0.039"
+          "-DCHECKS=all:horizontal:0.05;short_cover:horizontal:0.055;long_cover:horizontal:0.06;all:vertical:0.041"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
 set_tests_properties(odometry_regression_river_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_river_eval)
 

@@ -89,17 +89,7 @@ TEST(sim_gnss_behaviour, MultipathExposureRisesFromOpenSkyToACanyon) {
 }
 
 /// A long straight river between low buildings: open sky almost throughout.
-const char* kOpenRiver = R"({
-  "name": "open_river", "seed": 5,
-  "projection": {"kind": "local_enu", "origin": {"latitude_deg": 35.684, "longitude_deg": 139.774,
-                 "height_ellipsoidal_m": 38.0}, "geoid_separation_m": 36.7},
-  "world": {"reaches": [{"name": "main", "control_points_m": [[0, 0], [600, 0], [1200, 0]], "width_m": [30, 36]}],
-            "building_height_m": [6, 9]},
-  "passes": [{"name": "survey", "start_utc": "2023-05-12T03:00:00Z",
-              "route": [{"reach": "main", "from_s_m": 5, "to_s_m": 1195}]}],
-  "lidars": [],
-  "gnss": {"T_body_antenna": {"translation_m": [-0.8, 0.3, 2.4]}}
-})";
+const std::string kOpenRiver = test::straightRiverScenario("[6, 9]");
 
 TEST(sim_gnss_behaviour, MultipathGrowsWhereTheSkyIsBlockedAndIsCorrelatedOverSeconds) {
   const auto multipath = [](GnssConfig& g) {
@@ -158,17 +148,8 @@ TEST(sim_gnss_behaviour, MultipathGrowsWhereTheSkyIsBlockedAndIsCorrelatedOverSe
 
 /// A river between taller buildings where the receiver never resolves the ambiguities (FIX needs every
 /// satellite): FLOAT throughout.
-const char* kFloatRiver = R"({
-  "name": "float_river", "seed": 5,
-  "projection": {"kind": "local_enu", "origin": {"latitude_deg": 35.684, "longitude_deg": 139.774,
-                 "height_ellipsoidal_m": 38.0}, "geoid_separation_m": 36.7},
-  "world": {"reaches": [{"name": "main", "control_points_m": [[0, 0], [600, 0], [1200, 0]], "width_m": [30, 36]}],
-            "building_height_m": [20, 30]},
-  "passes": [{"name": "survey", "start_utc": "2023-05-12T03:00:00Z",
-              "route": [{"reach": "main", "from_s_m": 5, "to_s_m": 1195}]}],
-  "lidars": [],
-  "gnss": {"fix_min_visible": 24, "float_min_visible": 6, "T_body_antenna": {"translation_m": [-0.8, 0.3, 2.4]}}
-})";
+const std::string kFloatRiver =
+    test::straightRiverScenario("[20, 30]", R"("fix_min_visible": 24, "float_min_visible": 6, )");
 
 TEST(sim_gnss_behaviour, FloatBiasWandersSlowlyNotAsWhiteNoise) {
   const std::string path = ::testing::TempDir() + "/float_river.json";

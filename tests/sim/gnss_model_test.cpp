@@ -160,17 +160,7 @@ TEST(sim_gnss_model, WrongFixesAreMarkedAndOffByAtLeastTheConfiguredOffset) {
 }
 
 // A long straight open-sky river with low buildings, so that nearly every epoch is FIX.
-const char* kOpenRiver = R"({
-  "name": "open", "seed": 5,
-  "projection": {"kind": "local_enu", "origin": {"latitude_deg": 35.684, "longitude_deg": 139.774,
-                 "height_ellipsoidal_m": 38.0}, "geoid_separation_m": 36.7},
-  "world": {"reaches": [{"name": "main", "control_points_m": [[0, 0], [600, 0], [1200, 0]], "width_m": [30, 36]}],
-            "building_height_m": [6, 9]},
-  "passes": [{"name": "survey", "start_utc": "2023-05-12T03:00:00Z",
-              "route": [{"reach": "main", "from_s_m": 5, "to_s_m": 1195}]}],
-  "lidars": [],
-  "gnss": {"correlation_time_s": 0.2, "T_body_antenna": {"translation_m": [-0.8, 0.3, 2.4]}}
-})";
+const std::string kOpenRiver = test::straightRiverScenario("[6, 9]", R"("correlation_time_s": 0.2, )");
 
 using sim_gnss_files = ::rivermap::test::TempDirTest;
 

@@ -24,6 +24,23 @@ constexpr double kKnot_mps = 1852.0 / 3600.0;
 
 
 
+/// A long straight river (1.2 km, 30-36 m wide) with one survey pass along it and no LiDAR: for receiver tests.
+/// `building_height_m` ("[6, 9]": open sky almost throughout) and extra fields of the gnss block (each followed
+/// by a comma) make the variants.
+inline std::string straightRiverScenario(const std::string& building_height_m, const std::string& gnss_fields = "") {
+  return R"({
+  "name": "straight_river", "seed": 5,
+  "projection": {"kind": "local_enu", "origin": {"latitude_deg": 35.684, "longitude_deg": 139.774,
+                 "height_ellipsoidal_m": 38.0}, "geoid_separation_m": 36.7},
+  "world": {"reaches": [{"name": "main", "control_points_m": [[0, 0], [600, 0], [1200, 0]], "width_m": [30, 36]}],
+            "building_height_m": )" + building_height_m + R"(},
+  "passes": [{"name": "survey", "start_utc": "2023-05-12T03:00:00Z",
+              "route": [{"reach": "main", "from_s_m": 5, "to_s_m": 1195}]}],
+  "lidars": [],
+  "gnss": {)" + gnss_fields + R"("T_body_antenna": {"translation_m": [-0.8, 0.3, 2.4]}}
+})";
+}
+
 inline Box makeBox(const Eigen::Vector3d& center, const Eigen::Vector3d& half, double yaw_rad = 0.0,
                    SurfaceClass surface = SurfaceClass::kWall, PassMask passes = kAllPasses) {
   Box b;

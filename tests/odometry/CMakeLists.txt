@@ -40,24 +40,25 @@ add_test(NAME odometry_regression_tiny_run
           --adjusted "${_tiny}/adjusted.tum" --odom "${_tiny}/odom.tum")
 set_tests_properties(odometry_regression_tiny_run PROPERTIES FIXTURES_SETUP odometry_regression_run
   FIXTURES_REQUIRED odometry_regression)
-foreach(trajectory adjusted paper)
-  add_test(NAME odometry_regression_tiny_eval_${trajectory}
-    COMMAND rivermap-eval --gt "${_tiny}/survey/ground_truth/T_map_vlp32c.tum" --est "${_tiny}/${trajectory}.tum"
-            --labels "${_tiny}/survey/labels.csv" --json "${_tiny}/${trajectory}.json")
-  set_tests_properties(odometry_regression_tiny_eval_${trajectory} PROPERTIES
-    FIXTURES_REQUIRED odometry_regression_run FIXTURES_SETUP odometry_regression_${trajectory})
-endforeach()
+# Scores ESTIMATE (a trajectory of PASS_ROOT's survey) against the survey's ground truth by section and gates the
+# report with check_ate.cmake: tests NAME_eval and NAME.
+function(add_ate_gate name pass_root estimate gates requires)
+  get_filename_component(_stem "${estimate}" NAME_WE)
+  set(_report "${pass_root}/${_stem}.json")
+  add_test(NAME ${name}_eval
+    COMMAND rivermap-eval --gt "${pass_root}/survey/ground_truth/T_map_vlp32c.tum" --est "${estimate}"
+            --labels "${pass_root}/survey/labels.csv" --json "${_report}")
+  set_tests_properties(${name}_eval PROPERTIES FIXTURES_REQUIRED "${requires}" FIXTURES_SETUP ${name}_report)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DREPORT=${_report} "-DCHECKS=${gates}"
+                                -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED ${name}_report)
+endfunction()
 set(_adjusted_gates "all:horizontal:0.032;short_cover:horizontal:0.022;long_cover:horizontal:0.028;all:vertical:0.031")
-add_test(NAME odometry_regression_tiny_adjusted
-  COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/adjusted.json
-          "-DCHECKS=${_adjusted_gates}"
-          -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
-set_tests_properties(odometry_regression_tiny_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_adjusted)
-add_test(NAME odometry_regression_tiny_paper
-  COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/paper.json
-          "-DCHECKS=all:horizontal:0.034;short_cover:horizontal:0.027;long_cover:horizontal:0.024;all:vertical:0.064"
-          -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
-set_tests_properties(odometry_regression_tiny_paper PROPERTIES FIXTURES_REQUIRED odometry_regression_paper)
+add_ate_gate(odometry_regression_tiny_adjusted "${_tiny}" "${_tiny}/adjusted.tum" "${_adjusted_gates}"
+             odometry_regression_run)
+add_ate_gate(odometry_regression_tiny_paper "${_tiny}" "${_tiny}/paper.tum"
+             "all:horizontal:0.034;short_cover:horizontal:0.027;long_cover:horizontal:0.024;all:vertical:0.064"
+             odometry_regression_run)
 # The same chain on a second world and the harder profile: tiny in the river profile, world seed 2, sampling
 # seed 1002 (deploy/figures' run tiny-river-w2, docs/figures.md). Measured 2026-12-20: 0.041 m overall, 0.045
 # short cover, 0.050 long cover, 0.034 vertical; gated about 20 % above.
@@ -70,32 +71,17 @@ add_test(NAME odometry_regression_river_run
   COMMAND rivermap-odometry "${_river}/survey" -o "${_river}/gnss_slam.tum" --adjusted "${_river}/adjusted.tum")
 set_tests_properties(odometry_regression_river_run PROPERTIES FIXTURES_REQUIRED odometry_regression_river
   FIXTURES_SETUP odometry_regression_river_run)
-add_test(NAME odometry_regression_river_eval
-  COMMAND rivermap-eval --gt "${_river}/survey/ground_truth/T_map_vlp32c.tum" --est "${_river}/adjusted.tum"
-          --labels "${_river}/survey/labels.csv" --json "${_river}/adjusted.json")
-set_tests_properties(odometry_regression_river_eval PROPERTIES FIXTURES_REQUIRED odometry_regression_river_run
-  FIXTURES_SETUP odometry_regression_river_eval)
-add_test(NAME odometry_regression_river_adjusted
-  COMMAND ${CMAKE_COMMAND} -DREPORT=${_river}/adjusted.json
-          "-DCHECKS=all:horizontal:0.05;short_cover:horizontal:0.055;long_cover:horizontal:0.06;all:vertical:0.041"
-          -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
-set_tests_properties(odometry_regression_river_adjusted PROPERTIES FIXTURES_REQUIRED odometry_regression_river_eval)
+add_ate_gate(odometry_regression_river_adjusted "${_river}" "${_river}/adjusted.tum"
+             "all:horizontal:0.05;short_cover:horizontal:0.055;long_cover:horizontal:0.06;all:vertical:0.041"
+             odometry_regression_river_run)
 
 # --from-odometry re-runs the adjustment from the written odom-frame poses (TUM precision): the same gates hold.
 add_test(NAME odometry_cli_from_odometry
   COMMAND rivermap-odometry "${_tiny}/survey" --from-odometry "${_tiny}/odom.tum" --adjusted "${_tiny}/adjusted_again.tum")
 set_tests_properties(odometry_cli_from_odometry PROPERTIES FIXTURES_REQUIRED odometry_regression_run
   FIXTURES_SETUP odometry_from_odometry)
-add_test(NAME odometry_cli_from_odometry_eval
-  COMMAND rivermap-eval --gt "${_tiny}/survey/ground_truth/T_map_vlp32c.tum" --est "${_tiny}/adjusted_again.tum"
-          --labels "${_tiny}/survey/labels.csv" --json "${_tiny}/adjusted_again.json")
-set_tests_properties(odometry_cli_from_odometry_eval PROPERTIES FIXTURES_REQUIRED odometry_from_odometry
-  FIXTURES_SETUP odometry_from_odometry_eval)
-add_test(NAME odometry_cli_from_odometry_gates
-  COMMAND ${CMAKE_COMMAND} -DREPORT=${_tiny}/adjusted_again.json
-          "-DCHECKS=${_adjusted_gates}"
-          -P "${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake")
-set_tests_properties(odometry_cli_from_odometry_gates PROPERTIES FIXTURES_REQUIRED odometry_from_odometry_eval)
+add_ate_gate(odometry_cli_from_odometry_gates "${_tiny}" "${_tiny}/adjusted_again.tum" "${_adjusted_gates}"
+             odometry_from_odometry)
 add_test(NAME odometry_cli_from_odometry_missing
   COMMAND rivermap-odometry "${_tiny}/survey" --from-odometry "${_tiny}/no_such.tum" --adjusted "${_tiny}/x.tum")
 set_tests_properties(odometry_cli_from_odometry_missing PROPERTIES WILL_FAIL TRUE FIXTURES_REQUIRED odometry_regression)

@@ -8,11 +8,8 @@
 #include <fstream>
 #include <functional>
 
-#include "shared/geo/map_projection.hpp"
-#include "shared/sim/gnss_model.hpp"
-#include "shared/sim/pass_generator.hpp"
 #include "shared/sim/scenario_profile.hpp"
-#include "shared/sim/world_builder.hpp"
+#include "tests/sim/receiver_run.hpp"
 #include "tests/sim/sim_test_util.hpp"
 
 namespace rivermap::sim {
@@ -20,31 +17,8 @@ namespace {
 
 using nmea::SolutionKind;
 
-struct Receiver {
-  ScenarioConfig scenario;
-  std::vector<nmea::GnssFix> fixes;
-  std::vector<GnssEpochTruth> truth;
-  std::vector<Eigen::Vector3d> reported_m;  ///< the fixes' positions in the map frame (NaN without one)
-};
-
-/// Runs the receiver of `scenario_name` (its survey pass) with `tweak` applied to its GNSS configuration.
-Receiver runReceiver(const std::string& scenario_name, unsigned seed, const std::function<void(GnssConfig&)>& tweak) {
-  Receiver run;
-  run.scenario = loadScenario(scenario_name);
-  tweak(run.scenario.gnss);
-  const World world = buildWorld(run.scenario);
-  const PassConfig& pass = run.scenario.passes[0];
-  const BoatTrajectory boat = BoatTrajectory::generate(buildRoute(world, pass), pass, parseUtc(pass.start_utc, "test"), 41);
-  const RayCaster caster(world.boxes, 0);
-  const geo::MapProjection projection(run.scenario.projection);
-  GnssModel model(run.scenario.gnss, caster, projection, seed);
-  model.run(boat, run.fixes, run.truth);
-  for (const auto& fix : run.fixes)
-    run.reported_m.push_back(fix.hasPosition()
-                                 ? projection.toMap({fix.latitude_deg, fix.longitude_deg, fix.altitudeEllipsoidal_m()})
-                                 : Eigen::Vector3d::Constant(std::nan("")));
-  return run;
-}
+using Receiver = test::ReceiverRun;
+using test::runReceiver;
 
 void noChange(GnssConfig&) {}
 

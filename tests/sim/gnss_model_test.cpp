@@ -9,6 +9,7 @@
 #include "shared/sim/pass_generator.hpp"
 #include "shared/sim/world_builder.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/sim/receiver_run.hpp"
 #include "tests/sim/sim_test_util.hpp"
 
 namespace rivermap::sim {
@@ -16,27 +17,9 @@ namespace {
 
 using nmea::SolutionKind;
 
-struct GnssRun {
-  ScenarioConfig scenario;
-  World world;
-  BoatTrajectory boat = BoatTrajectory::generate(test::straightRoute({0, 0}, {0, 5}, 20.0), test::simplePass(), 0.0, 1);
-  std::vector<nmea::GnssFix> fixes;
-  std::vector<GnssEpochTruth> truth;
-};
+using GnssRun = test::ReceiverRun;
 
-GnssRun runTinySurvey(const std::function<void(GnssConfig&)>& tweak = {}) {
-  GnssRun run;
-  run.scenario = loadScenario("tiny");
-  if (tweak) tweak(run.scenario.gnss);
-  run.world = buildWorld(run.scenario);
-  const PassConfig& pass = run.scenario.passes[0];
-  run.boat = BoatTrajectory::generate(buildRoute(run.world, pass), pass, parseUtc(pass.start_utc, "test"), 41);
-  const RayCaster caster(run.world.boxes, 0);
-  const geo::MapProjection projection(run.scenario.projection);
-  GnssModel model(run.scenario.gnss, caster, projection, 17);
-  model.run(run.boat, run.fixes, run.truth);
-  return run;
-}
+GnssRun runTinySurvey(const std::function<void(GnssConfig&)>& tweak = {}) { return test::runReceiver("tiny", 17, tweak); }
 
 TEST(sim_gnss_model, EpochsAreWholeMultiplesOfThePeriod) {
   const GnssRun run = runTinySurvey();

@@ -122,9 +122,8 @@ Problem buildProblem(const OdometryTrajectory& odo, const std::vector<GnssObserv
 }
 
 /// rho(e^2) and its derivative (the IRLS weight) for a whitened squared norm.
-std::pair<double, double> robust(double e2, const LeastSquaresSettings& s) {
-  const double c = s.loss_scale;
-  switch (s.loss) {
+std::pair<double, double> robust(double e2, RobustLoss loss, double c) {
+  switch (loss) {
     case RobustLoss::kNone: return {e2, 1.0};
     case RobustLoss::kHuber: {
       const double e = std::sqrt(e2);
@@ -157,11 +156,13 @@ void addTerm(Linearization& lin, const std::array<int, C>& idx, const Eigen::Mat
 /// Odometry edges over [node i, node j, scale bias, yaw-rate bias]; the biases are the odometry's systematic
 /// drift (too long by a factor 1 + lambda, turning beta rad per metre), which a random-walk weight alone
 /// would leave to bend the trajectory.
-void linearizeOdometry(const Problem& pb, const OdometryTrajectory& odo, const Eigen::VectorXd& x, bool biases,
-                       Linearization& lin) {
+void linearizeOdometry(const Problem& pb, const OdometryTrajectory& odo, const Eigen::VectorXd& x,
+                       const LeastSquaresSettings& s, Linearization& lin, std::vector<double>* weights) {
+  const bool biases = s.estimate_odometry_bias;
   const int nb = static_cast<int>(x.size()) - 2;
   const double lambda = biases ? x(nb) : 0.0, beta = biases ? x(nb + 1) : 0.0;
-  for (const OdometryEdge& e : pb.odometry) {
+  for (std::size_t k = 0; k < pb.odometry.size(); ++k) {
+    const OdometryEdge& e = pb.odometry[k];
     const int i = static_cast<int>(4 * e.i), j = static_cast<int>(4 * e.j);
     const Eigen::Vector3d dp = x.segment<3>(j) - x.segment<3>(i);
     const double ti = x(i + 3), tj = x(j + 3);
@@ -180,13 +181,16 @@ void linearizeOdometry(const Problem& pb, const OdometryTrajectory& odo, const E
       J.block<3, 1>(0, 8) = -e.t;
       J(3, 9) = -d;
     }
+    const auto [rho, weight] = robust(r.dot(e.information * r), s.odometry_loss, s.odometry_loss_scale);
+    const Matrix4d W = weight * e.information;
     const std::array<int, 10> idx = {i, i + 1, i + 2, i + 3, j, j + 1, j + 2, j + 3, biases ? nb : 0, biases ? nb + 1 : 0};
-    if (biases) addTerm<4, 10>(lin, idx, J, e.information, r);
+    if (biases) addTerm<4, 10>(lin, idx, J, W, r);
     else {
       const std::array<int, 8> idx8 = {i, i + 1, i + 2, i + 3, j, j + 1, j + 2, j + 3};
-      addTerm<4, 8>(lin, idx8, J.leftCols<8>(), e.information, r);
+      addTerm<4, 8>(lin, idx8, J.leftCols<8>(), W, r);
     }
-    lin.cost += 0.5 * r.dot(e.information * r);
+    lin.cost += 0.5 * rho;
+    if (weights) (*weights)[k] = weight;
   }
 }
 
@@ -196,7 +200,7 @@ void linearizeGnss(const Problem& pb, const Eigen::VectorXd& x, const LeastSquar
     const Eigen::Index at = static_cast<Eigen::Index>(4 * e.node);
     const Eigen::Matrix3d Rz = rotZ(x(at + 3));
     const Eigen::Vector3d r = (x.segment<3>(at) + Rz * e.w - e.z).cwiseProduct(e.sqrt_info);
-    const auto [rho, weight] = robust(r.squaredNorm(), s);
+    const auto [rho, weight] = robust(r.squaredNorm(), s.loss, s.loss_scale);
     Eigen::Matrix<double, 3, 4> J;
     J.leftCols<3>() = e.sqrt_info.asDiagonal();
     J.col(3) = (kS * Rz * e.w).cwiseProduct(e.sqrt_info);
@@ -207,7 +211,6 @@ void linearizeGnss(const Problem& pb, const Eigen::VectorXd& x, const LeastSquar
   }
 }
 
-/// A weak prior on the first node keeps the system regular when GNSS leaves the gauge open.
 /// A weak prior on the first node keeps the system regular when GNSS leaves the gauge open; the biases get
 /// a prior of their own (settings' sigmas) so that a pass without GNSS does not invent them.
 void addPrior(const Problem& pb, const Eigen::VectorXd& x, bool biases, const LeastSquaresSettings& s,
@@ -230,12 +233,13 @@ void addPrior(const Problem& pb, const Eigen::VectorXd& x, bool biases, const Le
 }
 
 Linearization linearize(const Problem& pb, const OdometryTrajectory& odo, const Eigen::VectorXd& x,
-                        const LeastSquaresSettings& s, std::vector<double>* weights) {
+                        const LeastSquaresSettings& s, std::vector<double>* gnss_weights,
+                        std::vector<double>* odometry_weights = nullptr) {
   Linearization lin;
   lin.g = Eigen::VectorXd::Zero(x.size());
   lin.triplets.reserve(pb.odometry.size() * 64 + pb.gnss.size() * 16 + 16);
-  linearizeOdometry(pb, odo, x, s.estimate_odometry_bias, lin);
-  linearizeGnss(pb, x, s, lin, weights);
+  linearizeOdometry(pb, odo, x, s, lin, odometry_weights);
+  linearizeGnss(pb, x, s, lin, gnss_weights);
   addPrior(pb, x, s.estimate_odometry_bias, s, lin);
   return lin;
 }
@@ -262,15 +266,16 @@ Trajectory framePoses(const Problem& pb, const OdometryTrajectory& odo, const Ei
   return out;
 }
 
-}  // namespace
-
-LeastSquaresResult adjustLeastSquares(const OdometryTrajectory& odometry, const std::vector<GnssObservation>& observations,
-                                      const Extrinsics& extrinsics, const LeastSquaresSettings& settings) {
+/// One adjustment: the wrong-FIX flags and the start from the paper's trajectory (or from `start_poses`),
+/// then Gauss-Newton with the robust weights re-evaluated every iteration.
+LeastSquaresResult adjustOnce(const OdometryTrajectory& odometry, const std::vector<GnssObservation>& observations,
+                              const Extrinsics& extrinsics, const LeastSquaresSettings& settings,
+                              const Trajectory* start_poses = nullptr) {
   LeastSquaresResult result;
-  if (odometry.empty()) return result;
   const OfflineResult start = paperOfflineTrajectory(odometry, observations, extrinsics, settings.initial);
   result.rejected_fix = start.rejected_fix;
-  const Problem pb = buildProblem(odometry, observations, start.rejected_fix, extrinsics, start.poses, settings);
+  const Problem pb = buildProblem(odometry, observations, start.rejected_fix, extrinsics,
+                                  start_poses ? *start_poses : start.poses, settings);
   result.nodes = pb.node_frame.size();
   result.gnss_used = pb.gnss.size();
   result.gnss_weight.assign(observations.size(), 0.0);
@@ -295,13 +300,43 @@ LeastSquaresResult adjustLeastSquares(const OdometryTrajectory& odometry, const 
     result.iterations = it + 1;
     if (dx.cwiseAbs().maxCoeff() < settings.tolerance_m) break;
   }
-  result.final_cost = linearize(pb, odometry, x, settings, &result.gnss_weight).cost;
+  result.odometry_weight.assign(pb.odometry.size(), 1.0);
+  result.final_cost = linearize(pb, odometry, x, settings, &result.gnss_weight, &result.odometry_weight).cost;
   result.poses = framePoses(pb, odometry, x);
   if (settings.estimate_odometry_bias) {
     result.scale_bias = x(x.size() - 2);
     result.yaw_bias_rad_per_m = x(x.size() - 1);
   }
   return result;
+}
+
+/// The stamps where the adjustment let an odometry edge go: the first sweep of each slipped edge.
+std::vector<double> slipStamps(const LeastSquaresResult& r, const OdometryTrajectory& odo, const LeastSquaresSettings& s) {
+  const std::vector<std::size_t> nodes = nodeFrames(odo.size(), s.keyframe_every);
+  std::vector<double> stamps;
+  for (std::size_t k = 0; k < r.odometry_weight.size(); ++k)
+    if (r.odometry_weight[k] < s.slip_weight) stamps.push_back(odo[nodes[k]].stamp_s);
+  return stamps;
+}
+
+}  // namespace
+
+LeastSquaresResult adjustLeastSquares(const OdometryTrajectory& odometry, const std::vector<GnssObservation>& observations,
+                                      const Extrinsics& extrinsics, const LeastSquaresSettings& settings) {
+  if (odometry.empty()) return {};
+  LeastSquaresResult first = adjustOnce(odometry, observations, extrinsics, settings);
+  // The start's wrong-FIX rejection trusted the odometry across its slips, so every FIX after a slip looked
+  // like a jump; once the adjustment has let a slip go, the FIX are judged again with the odometry broken there.
+  const std::vector<double> slips = slipStamps(first, odometry, settings);
+  if (slips.empty() || !settings.exclude_rejected_fix || !settings.initial.reject_wrong_fix) return first;
+  LeastSquaresSettings again = settings;
+  auto& breaks = again.initial.wrong_fix.odometry_breaks_s;
+  breaks.insert(breaks.end(), slips.begin(), slips.end());
+  // Started from the first solution, which already put each slip on its own edge (the paper's traverse
+  // over the FIX now believed would spread it over the gap, and the loss could settle on another edge).
+  LeastSquaresResult second = adjustOnce(odometry, observations, extrinsics, again, &first.poses);
+  second.slips_s = slips;
+  return second;
 }
 
 }  // namespace rivermap::positioning

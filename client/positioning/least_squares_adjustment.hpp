@@ -6,7 +6,8 @@
 //  - odometry between consecutive nodes: the relative translation in the first node's LiDAR frame and the
 //    relative yaw, r = [R_odom_i^T Rz(-theta_i)(p_j - p_i) - t_ij ; theta_j - theta_i], with the odometry's
 //    information (sigmas per metre and per radian, or the odometry's own 6x6 per-edge information, e.g. from
-//    its degeneracy report, marginalised to these 4 components);
+//    its degeneracy report, marginalised to these 4 components), under a robust loss so that a slipped match
+//    is let go;
 //  - GNSS antenna observations through the lever arm, r = p_k + Rz(theta_k) R_odom_k v_k - z, whitened by
 //    their sigmas (FIX and FLOAT by default, FLOAT down-weighted), under a robust loss so that a wrong FIX
 //    cannot pull the solution (iteratively reweighted);
@@ -16,7 +17,8 @@
 //    bend the yaw to absorb a scale error (seen on the tiny pass: 0.57 m vs 0.07 m). The yaw drift is held
 //    at zero by default (see yaw_bias_sigma_rad_per_m).
 // Solved by Gauss-Newton on the sparse normal equations (Eigen SimplicialLDLT), started from the paper's
-// offline trajectory. Frames between keyframes get the odometry with the correction interpolated.
+// offline trajectory; when that lets an odometry edge go (a slipped match), the wrong-FIX rejection is run
+// again with the odometry broken there, and the pass adjusted once more. Frames between keyframes get the odometry with the correction interpolated.
 #include <Eigen/Core>
 #include <functional>
 #include <optional>
@@ -64,6 +66,13 @@ struct LeastSquaresSettings {
   bool exclude_rejected_fix = true;       ///< leave out the FIX epochs rejectWrongFix flags
   RobustLoss loss = RobustLoss::kCauchy;
   double loss_scale = 3.0;                ///< on the whitened residual norm (sigmas)
+  /// The odometry edges under a robust loss of their own, so that one slipped match (a sweep that turned
+  /// 12 deg in open sky on canal) is let go instead of turning the trajectory after it, and the FIX around it
+  /// is believed. The scale sits well above the whitened residuals of a drifting but sound odometry (below
+  /// 1 sigma with the sigmas above, even under an 870 m cover).
+  RobustLoss odometry_loss = RobustLoss::kCauchy;
+  double odometry_loss_scale = 5.0;       ///< on the whitened odometry residual norm (sigmas)
+  double slip_weight = 0.1;               ///< an odometry edge whose final weight is below this slipped
   int max_iterations = 15;
   double tolerance_m = 1e-4;              ///< stop when no unknown moves more than this [m] / [rad]
   OfflineSettings initial;                ///< for the starting trajectory (paperOfflineTrajectory)
@@ -73,6 +82,10 @@ struct LeastSquaresResult {
   Trajectory poses;                  ///< T_map_lidar per odometry frame
   std::vector<double> gnss_weight;   ///< per observation: the final robust weight (0 unused or excluded)
   std::vector<bool> rejected_fix;    ///< per observation, from rejectWrongFix
+  std::vector<double> odometry_weight;  ///< per node edge (node k to k+1): the final robust weight
+  /// Where a first adjustment found the odometry slipped (first sweep of the edge): the FIX were then judged
+  /// again with the odometry broken there and the pass adjusted a second time. Empty: one adjustment.
+  std::vector<double> slips_s;
   int iterations = 0;
   double initial_cost = 0.0, final_cost = 0.0;  ///< robust cost, half the sum of rho(whitened^2)
   std::size_t nodes = 0, gnss_used = 0;

@@ -13,17 +13,20 @@ struct FixPoint {
   Eigen::Vector3d q = Eigen::Vector3d::Zero();  ///< odom
   double d_m = 0.0;                              ///< travelled distance
   double yaw_map_odom_rad = 0.0;
+  std::size_t segment = 0;                       ///< odometry segment: known slips before this point
 };
 
 std::vector<FixPoint> fixPoints(const OdometryTrajectory& odometry, const std::vector<GnssObservation>& obs,
-                                const Extrinsics& extrinsics) {
+                                const Extrinsics& extrinsics, std::vector<double> breaks_s) {
+  std::sort(breaks_s.begin(), breaks_s.end());
   const std::vector<double> dist = travelledDistance_m(odometry);
   const Eigen::Vector3d v = extrinsics.antennaInLidar_m();
   std::vector<FixPoint> points;
   for (std::size_t i = 0; i < obs.size(); ++i) {
     const double t = obs[i].stamp_s;
     if (!obs[i].isFix() || t < odometry.front().stamp_s || t > odometry.back().stamp_s) continue;
-    points.push_back({i, obs[i].p_map_antenna, odometryPoseAt(odometry, t) * v, distanceAt_m(odometry, dist, t), 0.0});
+    const auto segment = static_cast<std::size_t>(std::lower_bound(breaks_s.begin(), breaks_s.end(), t) - breaks_s.begin());
+    points.push_back({i, obs[i].p_map_antenna, odometryPoseAt(odometry, t) * v, distanceAt_m(odometry, dist, t), 0.0, segment});
   }
   return points;
 }
@@ -41,7 +44,7 @@ void localYaws(std::vector<FixPoint>& pts, const WrongFixSettings& s) {
     for (auto k = static_cast<std::size_t>(first - pts.begin()); k < pts.size(); ++k) {
       const double dd = std::abs(pts[k].d_m - pts[j].d_m);
       if (pts[k].d_m - pts[j].d_m > s.yaw_window_m) break;
-      if (dd < s.min_yaw_baseline_m) continue;
+      if (dd < s.min_yaw_baseline_m || pts[k].segment != pts[j].segment) continue;
       diffs.push_back(angleOf(pts[k].p - pts[j].p) - angleOf(pts[k].q - pts[j].q));
     }
     if (!diffs.empty()) {
@@ -89,7 +92,7 @@ std::vector<bool> rejectWrongFix(const OdometryTrajectory& odometry, const std::
                                  const Extrinsics& extrinsics, const WrongFixSettings& settings) {
   std::vector<bool> flags(observations.size(), false);
   if (odometry.size() < 2) return flags;
-  std::vector<FixPoint> pts = fixPoints(odometry, observations, extrinsics);
+  std::vector<FixPoint> pts = fixPoints(odometry, observations, extrinsics, settings.odometry_breaks_s);
   if (pts.size() < 2) return flags;
   localYaws(pts, settings);
 
@@ -104,7 +107,7 @@ std::vector<bool> rejectWrongFix(const OdometryTrajectory& odometry, const std::
     const Thresholds t = thresholds(oa, ob, b.d_m - a.d_m, settings);
     // Across a gap the odometry can still tell a jump only while its own drift stays small.
     const double drift_m = settings.k_sigma * settings.odometry_sigma_per_m * (b.d_m - a.d_m);
-    const bool linked = drift_m <= settings.max_link_drift_m;
+    const bool linked = drift_m <= settings.max_link_drift_m && a.segment == b.segment;
     if (linked && within(e, t) && ob.stamp_s - oa.stamp_s <= settings.max_run_gap_s) {
       runs.back().end = j + 1;
       continue;

@@ -2,7 +2,7 @@
 // Wrong-FIX rejection: an RTK fix with a wrong integer ambiguity reports FIX sigmas but sits 0.3-1 m off.
 // It shows as a jump against the odometry when it starts and when it ends; in between it is consistent with
 // itself. So FIX epochs are cut into runs that move with the odometry, the runs are chained by the odometry
-// across short gaps, and in each chain the runs whose offset disagrees with the best-supported one are wrong.
+// across short gaps (never across a known slip of the odometry), and in each chain the runs whose offset disagrees with the best-supported one are wrong.
 #include <vector>
 
 #include "client/positioning/gnss_observation.hpp"
@@ -19,6 +19,10 @@ struct WrongFixSettings {
   double max_link_drift_m = 0.15;        ///< runs are chained across a gap while k sigma of odometry drift stays below [m]
   double yaw_window_m = 30.0;            ///< baselines up to this long give the local odom-to-map yaw [m]
   double min_yaw_baseline_m = 5.0;       ///< shortest baseline used for that yaw [m]
+  /// Stamps of sweeps whose match slipped (found by the least squares, which lets their edges go): the
+  /// odometry cannot tell a jump across them, so no run, chain or yaw baseline spans one. Without this a
+  /// slip judged every FIX after it wrong (canal: a 12 deg turn in one sweep, 14 s of good FIX refused).
+  std::vector<double> odometry_breaks_s;
 };
 
 /// One flag per observation: true for a FIX that disagrees with the odometry (never for other kinds).

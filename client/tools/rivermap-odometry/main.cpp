@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "client/pipeline/pass_odometry.hpp"
 #include "client/positioning/least_squares_adjustment.hpp"
@@ -61,6 +63,44 @@ void printResidualTable(const rivermap::dataset::PassDataset& pass, const riverm
   }
 }
 
+/// Stretches [first, last] stamp where `flagged(i)` holds for consecutive indices, as "a-b s" after `t0`.
+template <typename Flag, typename Stamp>
+std::string stretches(std::size_t count, Flag flagged, Stamp stamp, double t0) {
+  std::string out;
+  int shown = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!flagged(i)) continue;
+    std::size_t j = i;
+    while (j + 1 < count && flagged(j + 1)) ++j;
+    char text[48];
+    std::snprintf(text, sizeof text, " %.1f-%.1f", stamp(i) - t0, stamp(j) - t0);
+    if (shown++ < 8) out += text;
+    i = j;
+  }
+  if (shown > 8) out += " (+" + std::to_string(shown - 8) + " more)";
+  return out.empty() ? " none" : out;
+}
+
+/// What the adjustment left out: the FIX it judged wrong and the odometry edges it let go (robust weight
+/// below 0.1), as stretches in seconds from the first sweep.
+void printAdjustmentSummary(const rivermap::positioning::LeastSquaresResult& lsq,
+                            const rivermap::positioning::OdometryTrajectory& odometry,
+                            const std::vector<rivermap::positioning::GnssObservation>& gnss) {
+  const double t0 = odometry.front().stamp_s;
+  std::size_t rejected = 0, let_go = 0;
+  for (bool r : lsq.rejected_fix) rejected += r;
+  for (double w : lsq.odometry_weight) let_go += w < 0.1;
+  std::printf("least squares: %zu nodes, %zu GNSS epochs used, %d iterations, scale bias %.4f\n", lsq.nodes,
+              lsq.gnss_used, lsq.iterations, lsq.scale_bias);
+  std::printf("  FIX judged wrong: %zu epochs, at [s]%s\n", rejected,
+              stretches(gnss.size(), [&](std::size_t i) { return bool(lsq.rejected_fix[i]); },
+                        [&](std::size_t i) { return gnss[i].stamp_s; }, t0).c_str());
+  const std::size_t every = lsq.nodes > 1 ? (odometry.size() - 1) / (lsq.nodes - 1) : 1;
+  std::printf("  odometry edges let go (a slipped match): %zu, at [s]%s\n", let_go,
+              stretches(lsq.odometry_weight.size(), [&](std::size_t k) { return lsq.odometry_weight[k] < 0.1; },
+                        [&](std::size_t k) { return odometry[std::min(k * every, odometry.size() - 1)].stamp_s; }, t0).c_str());
+}
+
 /// The offline and online estimates start from the poses in the odom frame: the map-frame trajectory jumps
 /// wherever GNSS re-anchors it after a cover, and an adjustment would take those jumps for motion.
 void writeOfflineTrajectories(const rivermap::positioning::OdometryTrajectory& odometry,
@@ -69,8 +109,11 @@ void writeOfflineTrajectories(const rivermap::positioning::OdometryTrajectory& o
   namespace positioning = rivermap::positioning;
   if (!paper_out.empty())
     rivermap::io::writeTum(paper_out, positioning::paperOfflineTrajectory(odometry, inputs.gnss, inputs.extrinsics).poses);
-  if (!adjusted_out.empty())
-    rivermap::io::writeTum(adjusted_out, positioning::adjustLeastSquares(odometry, inputs.gnss, inputs.extrinsics).poses);
+  if (!adjusted_out.empty()) {
+    const positioning::LeastSquaresResult lsq = positioning::adjustLeastSquares(odometry, inputs.gnss, inputs.extrinsics);
+    rivermap::io::writeTum(adjusted_out, lsq.poses);
+    printAdjustmentSummary(lsq, odometry, inputs.gnss);
+  }
   if (!online_out.empty())
     rivermap::io::writeTum(online_out, positioning::runSeamless(odometry, inputs.gnss, inputs.extrinsics).poses);
 }

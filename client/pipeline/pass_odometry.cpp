@@ -21,11 +21,15 @@ positioning::OdometryTrajectory asOdometry(const Trajectory& trajectory) {
   return out;
 }
 
-void loadPassGnss(const dataset::PassDataset& pass, const std::string& lidar, PassOdometryResult& result) {
-  const auto& manifest = pass.manifest();
+void loadPassGnss(const dataset::PassManifest& manifest, const std::filesystem::path& folder, const std::string& lidar,
+                  PassOdometryResult& result) {
   result.extrinsics = {manifest.gnss.T_body_antenna, manifest.lidar(lidar).T_body_sensor};
-  result.gnss = positioning::toObservations(nmea::readNmeaLog(pass.resolve(manifest.gnss.log)),
+  result.gnss = positioning::toObservations(nmea::readNmeaLog(folder / manifest.gnss.log),
                                             geo::MapProjection(manifest.projection));
+}
+
+void loadPassGnss(const dataset::PassDataset& pass, const std::string& lidar, PassOdometryResult& result) {
+  loadPassGnss(pass.manifest(), pass.folder(), lidar, result);
 }
 
 std::optional<Eigen::Isometry3d> gnssSlamSweep(odometry::LidarOdometry& odometry,

@@ -73,6 +73,9 @@ struct PassOdometryResult {
 /// The pass's GNSS observations (map frame) and the antenna / LiDAR extrinsics, as runPassOdometry reads them.
 /// Throws InputError for an unknown LiDAR or an unreadable GNSS log.
 void loadPassGnss(const dataset::PassDataset& pass, const std::string& lidar, PassOdometryResult& result);
+/// The same from the manifest alone, for a pass whose sweeps are gone (redoing the adjustments).
+void loadPassGnss(const dataset::PassManifest& manifest, const std::filesystem::path& folder, const std::string& lidar,
+                  PassOdometryResult& result);
 
 /// Throws InputError when the pass has no usable start (no FIX baseline) or unreadable frames.
 PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassOdometryConfig& config,

@@ -5,5 +5,5 @@
 rivermap_library(positioning
   SOURCES pose_track.cpp gnss_observation.cpp heading_from_baseline.cpp wrong_fix_rejection.cpp
           offline_trajectory.cpp least_squares_adjustment.cpp seamless_estimator.cpp gnss_seed.cpp
-          map_correction.cpp gnss_reanchoring.cpp fix_gate.cpp
+          map_correction.cpp gnss_reanchoring.cpp fix_gate.cpp match_edge_covariance.cpp
   PUBLIC_DEPS rivermap::core rivermap::nmea rivermap::geo)

@@ -62,14 +62,14 @@ Matrix6d defaultEdgeInformation(const OdometryFrame& a, const OdometryFrame& b, 
 Matrix4d edgeInformation(const OdometryTrajectory& odo, std::size_t fa, std::size_t fb, const LeastSquaresSettings& s) {
   Matrix6d cov = Matrix6d::Zero();
   for (std::size_t m = fa; m < fb; ++m) {
-    std::optional<Matrix6d> info;
-    if (s.edge_information) info = s.edge_information(m);
-    const Matrix6d I = info ? *info : defaultEdgeInformation(odo[m], odo[m + 1], s);
+    Matrix6d edge_cov = defaultEdgeInformation(odo[m], odo[m + 1], s).ldlt().solve(Matrix6d::Identity());
+    if (s.edge_covariance)
+      if (const std::optional<Matrix6d> matched = s.edge_covariance(m)) edge_cov += *matched;
     Matrix6d J = Matrix6d::Zero();
     const Eigen::Matrix3d R = odo[fa].T_odom_lidar.linear().transpose() * odo[m].T_odom_lidar.linear();
     J.topLeftCorner<3, 3>() = R;
     J.bottomRightCorner<3, 3>() = R;
-    cov += J * I.ldlt().solve(Matrix6d::Identity()) * J.transpose();
+    cov += J * edge_cov * J.transpose();
   }
   const int idx[4] = {0, 1, 2, 5};
   Matrix4d marginal;

@@ -5,8 +5,8 @@
 // gravity-aligned). Constraints:
 //  - odometry between consecutive nodes: the relative translation in the first node's LiDAR frame and the
 //    relative yaw, r = [R_odom_i^T Rz(-theta_i)(p_j - p_i) - t_ij ; theta_j - theta_i], with the odometry's
-//    information (sigmas per metre and per radian, or the odometry's own 6x6 per-edge information, e.g. from
-//    its degeneracy report, marginalised to these 4 components), under a robust loss so that a slipped match
+//    information (sigmas per metre and per radian, the scan matching's own per-edge covariance added where
+//    given, marginalised to these 4 components), under a robust loss so that a slipped match
 //    is let go;
 //  - GNSS antenna observations through the lever arm, r = p_k + Rz(theta_k) R_odom_k v_k - z, whitened by
 //    their sigmas (FIX and FLOAT by default, FLOAT down-weighted), under a robust loss so that a wrong FIX
@@ -30,9 +30,11 @@ namespace rivermap::positioning {
 
 enum class RobustLoss { kNone, kHuber, kCauchy };
 
-/// Information of the odometry edge from frame i to frame i+1: a 6x6 matrix over the relative pose in the
-/// frame-i LiDAR frame, ordered [tx ty tz rx ry rz]; nullopt to use the settings' sigmas for that edge.
-using EdgeInformation = std::function<std::optional<Eigen::Matrix<double, 6, 6>>(std::size_t i)>;
+/// The scan matching's own covariance of the odometry edge from frame i to frame i+1, added to the settings'
+/// sigmas' (which model the drift per metre the matches share, and stay the floor where the match is sharp):
+/// a 6x6 matrix over the relative pose in the frame-i LiDAR frame, ordered [tx ty tz rx ry rz]; nullopt for
+/// the settings' sigmas alone (match_edge_covariance.hpp).
+using EdgeCovariance = std::function<std::optional<Eigen::Matrix<double, 6, 6>>(std::size_t i)>;
 
 struct LeastSquaresSettings {
   std::size_t keyframe_every = 1;         ///< nodes every N frames (1: every frame)
@@ -48,7 +50,9 @@ struct LeastSquaresSettings {
   double yaw_sigma_per_rad = 0.01;        ///< yaw 1-sigma per radian turned [rad/rad]
   double min_sigma_m = 0.002;             ///< floor of the translation sigma of an edge [m]
   double min_sigma_rad = 0.0002;          ///< floor of the yaw sigma of an edge [rad]
-  EdgeInformation edge_information;       ///< optional per-edge information (replaces the sigmas)
+  /// Optional per-edge covariance of the matches (added to the sigmas'): an edge whose match did not see an
+  /// axis (a bare bank) takes the misclosure along it, instead of every edge of the stretch alike.
+  EdgeCovariance edge_covariance;
   bool estimate_odometry_bias = true;     ///< two more unknowns: odometry scale error and yaw drift per metre
   double scale_bias_sigma = 0.05;         ///< prior 1-sigma of the scale error [-]
   /// Prior 1-sigma of the pass-wide yaw drift [rad/m]; 0 holds it at zero (the default). The scan matching's

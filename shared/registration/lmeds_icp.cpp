@@ -46,6 +46,16 @@ void LmedsIcp::addLevel(const Eigen::Isometry3d& T, const LevelObservation& leve
   b += wt * Jt.transpose() * rt;
 }
 
+std::array<double, 6> marginalSigmas(const Eigen::Matrix<double, 6, 6>& information) {
+  // A regularisation at the unseen sigma keeps the inverse finite along what the scan cannot see.
+  const Eigen::Matrix<double, 6, 6> regular =
+      information + Eigen::Matrix<double, 6, 6>::Identity() / (kUnseenSigma * kUnseenSigma);
+  const Eigen::Matrix<double, 6, 6> covariance = regular.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+  std::array<double, 6> sigma{};
+  for (int a = 0; a < 6; ++a) sigma[static_cast<std::size_t>(a)] = std::min(kUnseenSigma, std::sqrt(std::max(0.0, covariance(a, a))));
+  return sigma;
+}
+
 IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const PointMap& map, const Eigen::Isometry3d& initial_guess,
                           const LevelObservation* level) {
   IcpResult result;
@@ -118,6 +128,7 @@ IcpResult LmedsIcp::align(const std::vector<Eigen::Vector3d>& source, const Poin
     result.inlier_ratio = static_cast<double>(inliers) / static_cast<double>(source.size());
     result.rmse_m = inliers ? std::sqrt(sum_squared / static_cast<double>(inliers)) : 0.0;
     result.robust_scale_m = scale;
+    result.information = H / (scale * scale);
     // The level prior is information too: with it, height is held at the water level, not at the motion
     // model's guess (walls alone leave z degenerate, and remapping would drop the prior's pull with it).
     if (used_level && planar > 0) {

@@ -60,7 +60,17 @@ struct IcpResult {
   double rmse_m = 0.0;         ///< of the inlier residuals
   double robust_scale_m = 0.0; ///< LMedS sigma at the last iteration
   DegeneracyReport degeneracy;
+  /// What the match alone measured: the inlier normal equations over the LMedS scale squared (sensor frame,
+  /// right perturbation [tx ty tz rx ry rz], m^-2 and rad^-2), without the prior towards the guess or the
+  /// level. Zero along what the scan cannot see (a bare bank's direction). It treats the correspondences as
+  /// independent, which they are not (one plane, many points): callers scale it (least_squares_adjustment).
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
 };
+
+/// The 1-sigma per axis [tx ty tz m, rx ry rz rad] that `information` leaves (the diagonal of its inverse);
+/// an axis it does not see gets kUnseenSigma.
+std::array<double, 6> marginalSigmas(const Eigen::Matrix<double, 6, 6>& information);
+constexpr double kUnseenSigma = 1e3;
 
 /// Registers `source` (sensor frame) against `map`. An empty map or source returns the initial guess
 /// unchanged with converged = false.

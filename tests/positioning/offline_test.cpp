@@ -7,9 +7,11 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <random>
 
 #include "client/positioning/least_squares_adjustment.hpp"
+#include "client/positioning/match_edge_covariance.hpp"
 #include "tests/positioning/tiny_pass.hpp"
 
 namespace rivermap::positioning {
@@ -218,6 +220,50 @@ TEST_F(positioning_offline, OneSlippedMatchIsLetGoAndTheFixAfterItBelieved) {
   EXPECT_LE(rejected, 5u);
   EXPECT_LT(worst_m, 0.10);
   EXPECT_LT(hRmse(lsq.poses), hRmse(clean.poses) + 0.01);
+}
+
+/// The truth's increments with white noise, and along the sensor's x `along_sigma_m(stamp)` more: a bank
+/// the scans cannot see along, where the odometry held the motion model's guess.
+OdometryTrajectory odometryWeakAlong(const Trajectory& gt, const std::function<double(double)>& along_sigma_m) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  OdometryTrajectory odo{{gt.front().stamp_s, gt.front().T_map_frame}};
+  for (std::size_t i = 1; i < gt.size(); ++i) {
+    Eigen::Isometry3d step = gt[i - 1].T_map_frame.inverse() * gt[i].T_map_frame;
+    step.translation() += 0.0005 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    step.translation().x() += along_sigma_m(gt[i].stamp_s) * n01(rng);
+    odo.push_back({gt[i].stamp_s, odo.back().T_odom_lidar * step});
+  }
+  return odo;
+}
+
+// Under tiny's 115 m cover the middle third is a bare bank: the odometry there held its guess along the
+// track (3 cm per sweep of error), elsewhere the scans saw everything (0.5 mm). The hand-set sigmas spread
+// the along-track misclosure over the whole cover; with the matches' sigmas it goes where they were blind.
+TEST_F(positioning_offline, TheMatchesSigmasPutTheMisclosureWhereTheScansWereBlind) {
+  double cover_begin_s = 0.0, cover_end_s = 0.0;
+  for (const SectionLabel& l : pass.labels)
+    if (l.cover == CoverKind::kLongCover) {
+      if (cover_begin_s == 0.0) cover_begin_s = l.stamp_s;
+      cover_end_s = l.stamp_s;
+    }
+  ASSERT_GT(cover_end_s - cover_begin_s, 20.0);
+  const double third_s = (cover_end_s - cover_begin_s) / 3.0;
+  auto blind = [&](double t) { return t > cover_begin_s + third_s && t < cover_end_s - third_s; };
+  const OdometryTrajectory odometry = odometryWeakAlong(pass.gt_lidar, [&](double t) { return blind(t) ? 0.03 : 0.0; });
+  std::vector<SweepMatchSigmas> sweeps;
+  for (const OdometryFrame& f : odometry)
+    sweeps.push_back({true, {blind(f.stamp_s) ? 0.03 : 0.0005, 0.0005, 0.0005, 1e-4, 1e-4, 1e-5}});
+  LeastSquaresSettings with_matches;
+  with_matches.edge_covariance = matchEdgeCovariance(sweeps, 1.0);
+  const LeastSquaresResult hand = adjustLeastSquares(odometry, pass.observations, pass.extrinsics);
+  const LeastSquaresResult matched = adjustLeastSquares(odometry, pass.observations, pass.extrinsics, with_matches);
+  report("hand-set sigmas", hand.poses);
+  report("with the matches'", matched.poses);
+  // Measured 0.096 against 0.137 m; the blind third's own random walk (3 cm per sweep over 150 sweeps) is
+  // the floor that no weighting removes.
+  EXPECT_LT(hRmse(matched.poses, SectionGroup::kLongCover), 0.8 * hRmse(hand.poses, SectionGroup::kLongCover));
+  EXPECT_LE(hRmse(matched.poses, SectionGroup::kOpenSky), hRmse(hand.poses, SectionGroup::kOpenSky) + 0.002);
 }
 
 TEST(positioning_offline_synthetic, LeastSquaresOnSevenThousandFrames) {

@@ -5,10 +5,12 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "client/pipeline/frame_log.hpp"
 #include "client/pipeline/pass_odometry.hpp"
 #include "client/positioning/least_squares_adjustment.hpp"
 #include "client/positioning/offline_trajectory.hpp"
@@ -19,24 +21,6 @@
 #include "shared/io/tum_trajectory.hpp"
 
 namespace {
-
-void writeFrameLog(const std::string& path, const rivermap::pipeline::PassOdometryResult& result) {
-  rivermap::io::AtomicFile log(path);
-  log.stream() << "stamp_s,mode,points,sampled,correspondences,inliers,inlier_ratio,rmse_m,scale_m,iterations,"
-                  "degenerate_x,degenerate_y,degenerate_z,degenerate_roll,degenerate_pitch,degenerate_yaw,"
-                  "preprocess_ms,register_ms,map_ms\n";
-  char line[512];
-  for (const auto& f : result.frames) {
-    const auto& e = f.estimate;
-    const auto& d = e.icp.degeneracy.axis_degenerate;
-    std::snprintf(line, sizeof(line), "%.6f,%s,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.3f\n",
-                  f.stamp_s, f.seeded_by_gnss ? "gnss" : f.float_guarded ? "float" : f.fix_refused ? "fix_refused" : "odometry", e.preprocess.input, e.preprocess.sampled,
-                  e.icp.correspondences, e.icp.inliers, e.icp.inlier_ratio, e.icp.rmse_m, e.icp.robust_scale_m,
-                  e.icp.iterations, d[0], d[1], d[2], d[3], d[4], d[5], e.preprocess_ms, e.register_ms, e.map_ms);
-    log.stream() << line;
-  }
-  log.commit();
-}
 
 // The paper's Table 3 in our terms: mean and median, per section kind, of each sweep's ICP inlier residual
 // RMS (the metric in use) against the local map.
@@ -103,14 +87,18 @@ void printAdjustmentSummary(const rivermap::positioning::LeastSquaresResult& lsq
 
 /// The offline and online estimates start from the poses in the odom frame: the map-frame trajectory jumps
 /// wherever GNSS re-anchors it after a cover, and an adjustment would take those jumps for motion.
+/// `edges`: the scan matching's per-edge information for the least squares (empty: its sigmas alone).
 void writeOfflineTrajectories(const rivermap::positioning::OdometryTrajectory& odometry,
-                              const rivermap::pipeline::PassOdometryResult& inputs, const std::string& paper_out,
+                              const rivermap::pipeline::PassOdometryResult& inputs,
+                              const rivermap::positioning::EdgeCovariance& edges, const std::string& paper_out,
                               const std::string& adjusted_out, const std::string& online_out) {
   namespace positioning = rivermap::positioning;
   if (!paper_out.empty())
     rivermap::io::writeTum(paper_out, positioning::paperOfflineTrajectory(odometry, inputs.gnss, inputs.extrinsics).poses);
   if (!adjusted_out.empty()) {
-    const positioning::LeastSquaresResult lsq = positioning::adjustLeastSquares(odometry, inputs.gnss, inputs.extrinsics);
+    positioning::LeastSquaresSettings settings;
+    settings.edge_covariance = edges;
+    const positioning::LeastSquaresResult lsq = positioning::adjustLeastSquares(odometry, inputs.gnss, inputs.extrinsics, settings);
     rivermap::io::writeTum(adjusted_out, lsq.poses);
     printAdjustmentSummary(lsq, odometry, inputs.gnss);
   }
@@ -141,7 +129,9 @@ int main(int argc, char** argv) {
   app.add_option("--metric", metric, "point-to-plane, or point-to-point (the paper's choice; less accurate here)")->capture_default_str()
       ->check(CLI::IsMember({"point-to-point", "point-to-plane"}));
   app.add_option("-o,--out", out, "TUM trajectory of the scan matching")->capture_default_str();
-  app.add_option("--log", log_path, "per-frame CSV log (default: <out>.csv)");
+  app.add_option("--log", log_path,
+                 "per-frame CSV log (default: <out>.csv); with --from-odometry, the same run's log to read each\n"
+                 "sweep's match sigmas from (without it the least squares uses its hand-set sigmas alone)");
   app.add_option("--paper", paper_out, "also write the paper's offline trajectory (interpolation + traverse)");
   app.add_option("--adjusted", adjusted_out, "also write the least-squares adjusted trajectory");
   app.add_option("--online", online_out, "also write the online seamless estimate");
@@ -150,7 +140,8 @@ int main(int argc, char** argv) {
                  "the offline and online estimates start from");
   app.add_option("--from-odometry", from_odometry,
                  "skip the scan matching: read that odometry (an --odom TUM of this pass) and write only\n"
-                 "--paper / --adjusted / --online")->check(CLI::ExistingFile);
+                 "--paper / --adjusted / --online (give the run's --log for the same least squares); the pass's\n"
+                 "manifest and GNSS log suffice, its sweeps may be gone")->check(CLI::ExistingFile);
   app.add_option("--first", config.first_frame, "first frame index");
   app.add_option("--frames", config.max_frames, "number of frames (0: all)");
   app.add_option("--points", config.odometry.preprocess.max_sampled_points, "points sampled per sweep")->capture_default_str();
@@ -164,6 +155,10 @@ int main(int argc, char** argv) {
   app.add_flag("--no-gnss", config.ignore_gnss,
                "--mode conventional: leave the pass's GNSS out (a local frame at the first sweep; the sensor's motion\n"
                "found by the scans), as for a capture without a receiver");
+  bool match_information = true;
+  app.add_flag("!--no-match-information", match_information,
+               "--adjusted: weigh the odometry edges by the hand-set sigmas alone, not also by each sweep's match\n"
+               "(its ICP sigmas, tight across a bank, loose along a bare one; docs/odometry.md)");
   app.add_flag("!--no-level", level, "no water-level prior and no water plane (height and tilt of a floating boat; docs/odometry.md)");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -174,14 +169,20 @@ int main(int argc, char** argv) {
     config.odometry.icp.remap_degenerate = !no_remap;
     config.odometry.icp.planes_only = !point_pairs;
     config.level_prior = level;
-    const auto pass = rivermap::dataset::PassDataset::open(pass_dir);
-    if (!from_odometry.empty()) {
+    if (!from_odometry.empty()) {  // the manifest and the GNSS log suffice: the sweeps may be gone
       rivermap::pipeline::PassOdometryResult inputs;
-      rivermap::pipeline::loadPassGnss(pass, config.lidar, inputs);
-      writeOfflineTrajectories(rivermap::pipeline::asOdometry(rivermap::io::readTum(from_odometry)), inputs, paper_out,
-                               adjusted_out, online_out);
+      const std::filesystem::path folder(pass_dir);
+      rivermap::pipeline::loadPassGnss(rivermap::dataset::readManifest(folder / "manifest.json"), folder, config.lidar, inputs);
+      const auto odometry = rivermap::pipeline::asOdometry(rivermap::io::readTum(from_odometry));
+      rivermap::positioning::EdgeCovariance edges;
+      if (match_information && !log_path.empty())
+        edges = rivermap::positioning::matchEdgeCovariance(rivermap::pipeline::readMatchSigmas(log_path, odometry));
+      else if (match_information && !adjusted_out.empty())
+        std::fprintf(stderr, "note: no --log given: the least squares uses its sigmas alone, not the matches'\n");
+      writeOfflineTrajectories(odometry, inputs, edges, paper_out, adjusted_out, online_out);
       return 0;
     }
+    const auto pass = rivermap::dataset::PassDataset::open(pass_dir);
     const auto result = rivermap::pipeline::runPassOdometry(pass, config, [](std::size_t done, std::size_t total) {
       if (done % 200 == 0 || done == total) std::fprintf(stderr, "\r  frame %zu / %zu", done, total);
     });
@@ -190,9 +191,11 @@ int main(int argc, char** argv) {
                  1e3 * static_cast<double>(n) / std::max(1e-9, result.total_ms));
     printResidualTable(pass, result);
     rivermap::io::writeTum(out, result.trajectory);
-    writeFrameLog(log_path.empty() ? out + ".csv" : log_path, result);
+    rivermap::pipeline::writeFrameLog(log_path.empty() ? out + ".csv" : log_path, result);
     if (!odom_out.empty()) rivermap::io::writeTum(odom_out, result.odom);
-    writeOfflineTrajectories(rivermap::pipeline::asOdometry(result.odom), result, paper_out, adjusted_out, online_out);
+    rivermap::positioning::EdgeCovariance edges;
+    if (match_information) edges = rivermap::positioning::matchEdgeCovariance(rivermap::pipeline::matchSigmas(result));
+    writeOfflineTrajectories(rivermap::pipeline::asOdometry(result.odom), result, edges, paper_out, adjusted_out, online_out);
     return 0;
   } catch (const rivermap::InputError& error) {
     std::fprintf(stderr, "rivermap-odometry: %s\n", error.what());

@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   double duration_s = 0.0;
   bool no_lidar = false, describe = false;
   long long seed = -1, world_seed = -1;
-  app.add_option("-s,--scenario", scenario_name, "named scenario (tiny, demo, starts, canal) or a scenario JSON file")->capture_default_str();
+  app.add_option("-s,--scenario", scenario_name, "named scenario (tiny, demo, starts, canal, fast) or a scenario JSON file")->capture_default_str();
   app.add_option("-o,--out", out_dir, "output folder (default: out/<scenario>); passes become sub-folders");
   app.add_option("-p,--pass", only_pass, "generate only this pass (default: all passes of the scenario)");
   app.add_option("-j,--threads", threads, "threads rendering LiDAR sweeps")->capture_default_str()->check(CLI::Range(1, 64));

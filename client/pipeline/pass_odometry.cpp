@@ -107,6 +107,20 @@ void finishSweep(odometry::LidarOdometry& odometry, FrameLog& log, const Eigen::
   result.frames.push_back(std::move(log));
 }
 
+/// The gauge value, checked against the level measured from the first FIX sweeps where the run can (GNSS
+/// start, level prior on, water seen): what the level prior takes (registration::chooseWaterLevel).
+PassWaterLevel startWaterLevel(const dataset::PassDataset& pass, const PassOdometryConfig& config,
+                               const OdometryStart& start, const PassOdometryResult& result) {
+  PassWaterLevel level;
+  level.gauge_m = config.gauge_water_level_m.value_or(pass.manifest().water_level_m);
+  level.used_m = level.gauge_m;
+  if (!config.measure_water_level || !config.level_prior || start.local_frame) return level;
+  level.start = registration::estimateWaterLevel(startWaterLevelSamples(pass, config.lidar, start.first_frame, result.gnss,
+                                                                       result.extrinsics, config.odometry.water));
+  level.used_m = registration::chooseWaterLevel(level.gauge_m, level.start).level_m;
+  return level;
+}
+
 }  // namespace
 
 PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassOdometryConfig& config,
@@ -138,7 +152,8 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
   // import without mountings (height 0) gets no level prior there.
   const double sensor_height_m = lidar.T_body_sensor.translation().z();
   odometry_config.icp.level_prior = config.level_prior && (!result.local_frame || sensor_height_m >= kMinMountingHeight_m);
-  odometry::levelOnWater(odometry_config, result.local_frame ? -sensor_height_m : manifest.water_level_m, sensor_height_m);
+  result.water_level = startWaterLevel(pass, config, *start, result);
+  odometry::levelOnWater(odometry_config, result.local_frame ? -sensor_height_m : result.water_level.used_m, sensor_height_m);
   odometry::LidarOdometry odometry(odometry_config);
   const std::size_t first = start->first_frame;
   const Eigen::Isometry3d start_pose = start->T_map_lidar;
@@ -165,6 +180,7 @@ PassOdometryResult runPassOdometry(const dataset::PassDataset& pass, const PassO
     previous = decided;
     if (progress) progress(i + 1 - first, end - first);
   }
+  result.water_level.pass = registration::estimateWaterLevel(runWaterLevelSamples(result, 1.0 / lidar.rate_hz));
   return result;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "client/odometry/lidar_odometry.hpp"
+#include "client/pipeline/pass_water_level.hpp"
 #include "client/positioning/fix_gate.hpp"
 #include "client/positioning/gnss_observation.hpp"
 #include "client/positioning/gnss_reanchoring.hpp"
@@ -24,7 +25,11 @@ struct PassOdometryConfig {
   Mode mode = Mode::kGnssSlam;
   std::string lidar = "vlp32c";
   odometry::OdometryConfig odometry;
-  bool level_prior = true;           ///< water level from the manifest + the LiDAR's mounting height
+  bool level_prior = true;           ///< water level (below) + the LiDAR's mounting height
+  /// The level prior's water level is measured from the pass's first FIX sweeps (pass_water_level.hpp); the
+  /// gauge value (the manifest's, or `gauge_water_level_m`) only where it cannot be (no FIX, no water seen).
+  bool measure_water_level = true;
+  std::optional<double> gauge_water_level_m;  ///< replaces the manifest's value (e.g. to try a wrong gauge)
   /// GNSS/SLAM: fraction of the gap between the matched and the FIX-derived position closed at each sweep
   /// (0.3 at 10 Hz: a time constant of ~0.3 s). The sweep enters the local map at the blended pose, so the
   /// map stays georeferenced instead of carrying the odometry's drift into the open sky.
@@ -68,6 +73,7 @@ struct PassOdometryResult {
   positioning::Extrinsics extrinsics;
   double total_ms = 0.0;                     ///< preprocessing + matching + map, summed over sweeps
   bool local_frame = false;                  ///< no GNSS start: poses are relative to the first sweep
+  PassWaterLevel water_level;                ///< the level the odometry used, and the one measured over the run
 };
 
 /// The pass's GNSS observations (map frame) and the antenna / LiDAR extrinsics, as runPassOdometry reads them.

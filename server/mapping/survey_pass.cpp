@@ -1,11 +1,14 @@
 #include "server/mapping/survey_pass.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "shared/core/input_error.hpp"
 #include "shared/eval/pose_interpolation.hpp"
 #include "shared/io/tum_trajectory.hpp"
 #include "shared/nmea/nmea_log.hpp"
+#include "shared/registration/water_plane.hpp"
 
 namespace rivermap::mapping {
 
@@ -38,6 +41,29 @@ map::GnssQuality gnssQuality(const std::filesystem::path& log) {
     quality.fixed /= n, quality.float_ /= n, quality.other /= n, quality.none /= n;
   }
   return quality;
+}
+
+/// The water level from about `wanted` sweeps spread over the pass: each searched for the water plane from the
+/// trajectory's attitude and the mounting's height; the water lies the plane's height below the LiDAR.
+std::optional<registration::WaterLevel> measureWaterLevel(const dataset::PassDataset& dataset, const std::string& lidar,
+                                                          const std::vector<SweepPoses>& sweeps, std::size_t wanted = 150) {
+  if (sweeps.empty()) return std::nullopt;
+  const double mounting_height_m = dataset.manifest().lidar(lidar).T_body_sensor.translation().z();
+  registration::WaterPlaneFinder finder;
+  io::LidarCloud cloud;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<registration::WaterLevelSample> samples;
+  const std::size_t step = std::max<std::size_t>(1, sweeps.size() / wanted);
+  for (std::size_t i = 0; i < sweeps.size(); i += step) {
+    const Eigen::Isometry3d& T = sweeps[i].T_map_lidar_start;
+    dataset.loadFrame(lidar, sweeps[i].frame, cloud);
+    points.clear();
+    for (const io::LidarPoint& p : cloud)
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) points.emplace_back(p.x, p.y, p.z);
+    if (const auto plane = finder.find(points, T.linear().transpose() * Eigen::Vector3d::UnitZ(), mounting_height_m))
+      samples.push_back({sweeps[i].stamp_s, T.translation().z() - plane->height_m});
+  }
+  return registration::estimateWaterLevel(std::move(samples));
 }
 
 }  // namespace
@@ -93,6 +119,7 @@ SurveyPass SurveyPass::open(const PassInput& input, const std::string& lidar) {
                      " sweeps of pass '" + manifest.pass + "' (" + input.folder.string() + "); the trajectory spans " +
                      span(trajectory.front().stamp_s, trajectory.back().stamp_s) + ", the sweeps " +
                      span(frames.front().stamp_s, frames.back().stamp_s) + ". Is it this pass's trajectory of " + name + "?");
+  pass.measured_water_ = measureWaterLevel(pass.dataset_, name, pass.sweeps_);
   return pass;
 }
 
@@ -103,7 +130,10 @@ map::PassProvenance SurveyPass::provenance() const {
   p.scenario = m.scenario;
   p.pass = m.pass;
   p.start_utc = m.start_utc;
-  p.water_level_m = m.water_level_m;
+  p.water_level_m = waterLevel_m();
+  p.gauge_water_level_m = gaugeWaterLevel_m();
+  p.water_level_source = registration::chooseWaterLevel(gaugeWaterLevel_m(), measured_water_).measured ? "measured" : "gauge";
+  if (measured_water_) p.measured_water_level_m = measured_water_->level_m;
   p.trajectory = trajectory_name_;
   p.sweeps_total = sweep_count_;
   p.sweeps_used = sweeps_.size();

@@ -4,12 +4,14 @@
 // trajectory covers, each with its poses at the first and the last firing for deskewing.
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "shared/core/trajectory.hpp"
 #include "shared/dataset/pass_dataset.hpp"
 #include "shared/map/map_manifest.hpp"
+#include "shared/registration/water_level.hpp"
 
 namespace rivermap::mapping {
 
@@ -43,7 +45,12 @@ class SurveyPass {
   const dataset::PassDataset& dataset() const { return dataset_; }
   const std::string& lidar() const { return lidar_; }
   double sweepDuration_s() const { return sweep_duration_s_; }
-  double waterLevel_m() const { return dataset_.manifest().water_level_m; }
+  /// The water's map z during the pass: the manifest's gauge value, checked against the level measured from
+  /// the pass's own sweeps (the water plane below the LiDAR, whose height the trajectory gives) and replaced
+  /// by it when they disagree (registration::chooseWaterLevel).
+  double waterLevel_m() const { return registration::chooseWaterLevel(gaugeWaterLevel_m(), measured_water_).level_m; }
+  double gaugeWaterLevel_m() const { return dataset_.manifest().water_level_m; }
+  const std::optional<registration::WaterLevel>& measuredWaterLevel() const { return measured_water_; }
   double startStamp_s() const { return dataset_.manifest().start_stamp_s; }
   /// The sweeps the trajectory covers (start and end pose interpolated without a gap of 0.25 s or more), in time order.
   const std::vector<SweepPoses>& sweeps() const { return sweeps_; }
@@ -59,6 +66,7 @@ class SurveyPass {
   double sweep_duration_s_ = 0.1;
   std::size_t sweep_count_ = 0;
   std::vector<SweepPoses> sweeps_;
+  std::optional<registration::WaterLevel> measured_water_;
 };
 
 }  // namespace rivermap::mapping

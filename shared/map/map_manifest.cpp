@@ -42,6 +42,7 @@ class Fields {
     return *it;
   }
   Fields object(const std::string& key) const { return Fields(at(key), file_, name(key)); }
+  bool has(const std::string& key) const { return object_.contains(key); }
 
   double number(const std::string& key) const {
     const json& v = at(key);
@@ -142,6 +143,13 @@ PassProvenance passFrom(const Fields& f) {
   p.pass = f.text("pass");
   p.start_utc = f.text("start_utc");
   p.water_level_m = f.number("water_level_m");
+  // Maps built before 2026-12-21 took the gauge's value and say nothing about it.
+  p.gauge_water_level_m = f.has("gauge_water_level_m") ? f.number("gauge_water_level_m") : p.water_level_m;
+  p.water_level_source = f.has("water_level_source") ? f.text("water_level_source") : "gauge";
+  if (f.has("measured_water_level_m") && !f.at("measured_water_level_m").is_null())
+    p.measured_water_level_m = f.number("measured_water_level_m");
+  if (p.water_level_source != "measured" && p.water_level_source != "gauge")
+    f.fail("water_level_source", "'" + p.water_level_source + "' is neither \"measured\" nor \"gauge\"");
   p.trajectory = f.text("trajectory");
   p.sweeps_total = static_cast<std::size_t>(f.integer("sweeps_total", 0, std::numeric_limits<std::int64_t>::max()));
   p.sweeps_used = static_cast<std::size_t>(f.integer("sweeps_used", 0, static_cast<long long>(p.sweeps_total)));
@@ -204,7 +212,10 @@ void writeMapManifest(const std::filesystem::path& path, const MapManifest& m) {
   json passes = json::array();
   for (const auto& p : m.passes)
     passes.push_back({{"folder", p.folder}, {"scenario", p.scenario}, {"pass", p.pass}, {"start_utc", p.start_utc},
-                      {"water_level_m", p.water_level_m}, {"trajectory", p.trajectory},
+                      {"water_level_m", p.water_level_m}, {"gauge_water_level_m", p.gauge_water_level_m},
+                      {"water_level_source", p.water_level_source},
+                      {"measured_water_level_m", p.measured_water_level_m ? json(*p.measured_water_level_m) : json(nullptr)},
+                      {"trajectory", p.trajectory},
                       {"sweeps_total", p.sweeps_total}, {"sweeps_used", p.sweeps_used},
                       {"gnss", {{"epochs", p.gnss.epochs}, {"fixed", p.gnss.fixed}, {"float", p.gnss.float_},
                                 {"other", p.gnss.other}, {"none", p.gnss.none}}}});

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,10 @@ struct PassProvenance {
   std::string scenario;       ///< from the pass manifest
   std::string pass;           ///< pass name
   std::string start_utc;      ///< ISO 8601
-  double water_level_m = 0.0; ///< map z of the water during the pass
+  double water_level_m = 0.0; ///< map z of the water during the pass (what the band was cut at)
+  double gauge_water_level_m = 0.0;       ///< the pass manifest's value
+  std::string water_level_source = "gauge";  ///< "gauge", or "measured" where the measurement disagreed with it
+  std::optional<double> measured_water_level_m;  ///< from the pass's sweeps; nullopt: too few saw the water
   std::string trajectory;     ///< "ground-truth" or the absolute path of the TUM file of T_map_lidar used
   std::size_t sweeps_total = 0;  ///< sweeps of the LiDAR in the pass
   std::size_t sweeps_used = 0;   ///< sweeps the trajectory covered (the rest were skipped)

@@ -3,7 +3,7 @@
 #
 # Without data: the format, the writer's versions and refusals, and the builder's parts on synthetic input.
 rivermap_gtest(test_mapping
-  SOURCES map_format_test.cpp map_writer_test.cpp mapping_parts_test.cpp
+  SOURCES map_format_test.cpp map_writer_test.cpp mapping_parts_test.cpp survey_water_level_test.cpp
   DEPS rivermap::map rivermap::mapping)
 
 # On the tiny river. The survey pass and its adjusted trajectory are those of tests/odometry's regression

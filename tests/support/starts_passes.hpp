@@ -15,9 +15,10 @@ namespace rivermap::test {
 /// The first `seconds` of a pass of a named scenario, with the scenario's world.json beside it.
 inline dataset::PassDataset generateScenarioPass(const std::filesystem::path& root, const std::string& scenario_name,
                                                  const std::string& pass_name, double seconds,
-                                                 sim::LidarFormat format = sim::LidarFormat::kPcd) {
+                                                 sim::LidarFormat format = sim::LidarFormat::kPcd,
+                                                 const std::string& profile = {}) {
   std::filesystem::create_directories(root);
-  const sim::ScenarioConfig scenario = sim::loadScenario(scenario_name);
+  const sim::ScenarioConfig scenario = sim::loadScenario(scenario_name, profile);
   const sim::World world = sim::buildWorld(scenario);
   std::vector<std::string> names;
   std::size_t index = scenario.passes.size();

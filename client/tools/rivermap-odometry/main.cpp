@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,18 @@ void printResidualTable(const rivermap::dataset::PassDataset& pass, const riverm
     std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
     std::printf("%-16s %8zu %10.4f %10.4f\n", name, values.size(), sum / static_cast<double>(values.size()), values[values.size() / 2]);
   }
+}
+
+void printWaterLevel(const rivermap::pipeline::PassWaterLevel& w) {
+  if (w.start)
+    std::printf("water level: %.3f m from %zu FIX sweeps at the start (spread %.3f m per sweep)", w.start->level_m,
+                w.start->samples, w.start->spread_m);
+  else
+    std::printf("water level: not measured at the start");
+  if (w.pass)
+    std::printf(", %.3f m over %zu FIX sweeps of the run (%+.1f cm/h)", w.pass->level_m, w.pass->samples,
+                100.0 * w.pass->change_m_per_h);
+  std::printf("; gauge %.3f m; the level prior took %.3f m\n", w.gauge_m, w.used_m);
 }
 
 /// Stretches [first, last] stamp where `flagged(i)` holds for consecutive indices, as "a-b s" after `t0`.
@@ -159,6 +172,14 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-match-information", match_information,
                "--adjusted: weigh the odometry edges by the hand-set sigmas alone, not also by each sweep's match\n"
                "(its ICP sigmas, tight across a bank, loose along a bare one; docs/odometry.md)");
+  std::optional<double> gauge_water_level;
+  app.add_option("--gauge-water-level", gauge_water_level,
+                 "the water level's map z from a gauge [m], instead of the manifest's: used only where the pass\n"
+                 "cannot measure its own (no FIX at the start, no water seen); e.g. to check a wrong gauge changes nothing");
+  bool measure_water = true;
+  app.add_flag("!--no-water-measure", measure_water,
+               "take the gauge's water level (manifest or --gauge-water-level) instead of measuring it from the\n"
+               "first FIX sweeps' water plane (docs/odometry.md, \"Water level\")");
   app.add_flag("!--no-level", level, "no water-level prior and no water plane (height and tilt of a floating boat; docs/odometry.md)");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -169,6 +190,8 @@ int main(int argc, char** argv) {
     config.odometry.icp.remap_degenerate = !no_remap;
     config.odometry.icp.planes_only = !point_pairs;
     config.level_prior = level;
+    config.measure_water_level = measure_water;
+    config.gauge_water_level_m = gauge_water_level;
     if (!from_odometry.empty()) {  // the manifest and the GNSS log suffice: the sweeps may be gone
       rivermap::pipeline::PassOdometryResult inputs;
       const std::filesystem::path folder(pass_dir);
@@ -190,6 +213,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "\n  %zu frames, %.2f ms per frame (%.0f frames/s)\n", n, result.total_ms / static_cast<double>(std::max<std::size_t>(1, n)),
                  1e3 * static_cast<double>(n) / std::max(1e-9, result.total_ms));
     printResidualTable(pass, result);
+    printWaterLevel(result.water_level);
     rivermap::io::writeTum(out, result.trajectory);
     rivermap::pipeline::writeFrameLog(log_path.empty() ? out + ".csv" : log_path, result);
     if (!odom_out.empty()) rivermap::io::writeTum(odom_out, result.odom);

@@ -34,7 +34,9 @@ constexpr const char* kBuildFooter =
     "     trajectory does not cover (gap >= 0.25 s) are skipped; a trajectory covering under half of them is refused.\n"
     "  2. returns within [water + band min, water + band max] of their pass are kept (1.5-6 m: walls, piers, wall\n"
     "     tops, the first storeys behind them, bridge decks; no water; the paper keeps 1.5-2.5 m), between\n"
-    "     --min-range and --max-range of the sensor.\n"
+    "     --min-range and --max-range of the sensor. Each pass's water level is the manifest's gauge value,\n"
+    "     checked against the level measured from about 150 of its sweeps (the water plane below the LiDAR at the\n"
+    "     trajectory's height) and replaced by it when they differ by more than 5 cm (map.json records both).\n"
     "  3. one point per --voxel: the mean of the returns of the neighbouring voxels within --smoothing of its\n"
     "     centroid (averages the range noise without the bias voxel faces give a plain centroid); voxels with\n"
     "     fewer than --min-points returns are spikes or mixed pixels and dropped.\n"
@@ -119,8 +121,9 @@ int runInfo(const std::string& map, bool verify) {
   std::printf("band %.2f..%.2f m above the water (map z %.3f..%.3f m)\n", m.band.above_water_min_m,
               m.band.above_water_max_m, m.band.map_z_min_m, m.band.map_z_max_m);
   for (const auto& p : m.passes)
-    std::printf("pass %s (%s, %s): water %.3f m, %zu / %zu sweeps, trajectory %s, GNSS fix %.1f %% float %.1f %% none %.1f %%\n",
-                p.pass.c_str(), p.scenario.c_str(), p.start_utc.c_str(), p.water_level_m, p.sweeps_used, p.sweeps_total,
+    std::printf("pass %s (%s, %s): water %.3f m (%s; gauge %.3f m), %zu / %zu sweeps, trajectory %s, GNSS fix %.1f %% float %.1f %% none %.1f %%\n",
+                p.pass.c_str(), p.scenario.c_str(), p.start_utc.c_str(), p.water_level_m, p.water_level_source.c_str(),
+                p.gauge_water_level_m, p.sweeps_used, p.sweeps_total,
                 p.trajectory.c_str(), 100 * p.gnss.fixed, 100 * p.gnss.float_, 100 * p.gnss.none);
   for (const auto& t : m.tiles) {
     if (verify) rivermap::map::verifyTile(map, t);

@@ -45,3 +45,10 @@ add_test(NAME onboard_bench_live_smoke
   COMMAND bench_live --pass "${PROJECT_BINARY_DIR}/tests/onboard/tiny_capture/survey" --seconds 3 --skip-memory --port-offset 420)
 set_tests_properties(onboard_bench_live_smoke PROPERTIES FIXTURES_REQUIRED onboard_tiny RUN_SERIAL TRUE TIMEOUT 120
   PASS_REGULAR_EXPRESSION "ratio live/recorded")
+
+# The offline adjustments: the least squares over a pass against the paper's offline trajectory, e.g.
+#   build/bin/bench_adjustment --pass out/figures/canal-easy-w2/survey --odometry out/figures/canal-easy-w2/odom.tum \
+#       --log out/figures/canal-easy-w2/odometry.tum.csv
+rivermap_program(bench_adjustment SOURCES bench_adjustment.cpp DEPS rivermap::pipeline CLI11::CLI11)
+add_test(NAME positioning_bench_adjustment_smoke COMMAND bench_adjustment --runs 1)
+set_tests_properties(positioning_bench_adjustment_smoke PROPERTIES PASS_REGULAR_EXPRESSION "with the matches' covariance")

@@ -226,10 +226,17 @@ TEST(sim_gnss_behaviour, AColdStartGivesNothingThenSingleThenFloatBeforeTheFirst
   for (size_t i = 0; i < run.truth.size(); ++i) {
     const GnssEpochTruth& e = run.truth[i];
     const double since = e.stamp_s - start;
-    if (since < 2.9) EXPECT_EQ(e.kind, SolutionKind::kNone) << since;
-    if (since > 3.1 && since < 8.9 && e.visible_satellites >= 4) EXPECT_EQ(e.kind, SolutionKind::kSingle) << since;
-    if (since < 30.0) EXPECT_NE(e.kind, SolutionKind::kRtkFixed) << since;
-    if (since >= 30.0) EXPECT_EQ(e.kind, plain.truth[i].kind) << "warm after the cold start, at " << since;
+    if (since < 2.9) {
+      EXPECT_EQ(e.kind, SolutionKind::kNone) << since;
+    }
+    if (since > 3.1 && since < 8.9 && e.visible_satellites >= 4) {
+      EXPECT_EQ(e.kind, SolutionKind::kSingle) << since;
+    }
+    if (since < 30.0) {
+      EXPECT_NE(e.kind, SolutionKind::kRtkFixed) << since;
+    } else {
+      EXPECT_EQ(e.kind, plain.truth[i].kind) << "warm after the cold start, at " << since;
+    }
     if (first_fix_s < 0.0 && e.kind == SolutionKind::kRtkFixed) first_fix_s = since;
     if (first_possible_s < 0.0 && since >= 30.0 && plain.truth[i].kind == SolutionKind::kRtkFixed) first_possible_s = since;
   }

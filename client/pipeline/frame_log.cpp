@@ -77,7 +77,9 @@ std::vector<positioning::SweepMatchSigmas> readMatchSigmas(const std::filesystem
                                                            const positioning::OdometryTrajectory& odometry) {
   std::istringstream in(io::readFile(path));
   std::string line;
-  if (!std::getline(in, line) || (!line.empty() && line.back() == '\r' ? line.substr(0, line.size() - 1) : line) != kHeader)
+  const bool has_header = static_cast<bool>(std::getline(in, line));
+  if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF from spreadsheets
+  if (!has_header || line != kHeader)
     throw InputError(path.string() + ":1: expected the frame log's header (rivermap-odometry's per-frame CSV, with sigma columns)");
   std::vector<positioning::SweepMatchSigmas> sweeps;
   sweeps.reserve(odometry.size());

@@ -26,8 +26,9 @@ struct PassOdometryConfig {
   std::string lidar = "vlp32c";
   odometry::OdometryConfig odometry;
   bool level_prior = true;           ///< water level (below) + the LiDAR's mounting height
-  /// The level prior's water level is measured from the pass's first FIX sweeps (pass_water_level.hpp); the
-  /// gauge value (the manifest's, or `gauge_water_level_m`) only where it cannot be (no FIX, no water seen).
+  /// The level prior takes the gauge's water level (the manifest's, or `gauge_water_level_m`), checked against
+  /// the level measured from the pass's first FIX sweeps and replaced by it when they disagree by more than
+  /// registration::kGaugeAgreement_m (pass_water_level.hpp); false: the gauge unchecked.
   bool measure_water_level = true;
   std::optional<double> gauge_water_level_m;  ///< replaces the manifest's value (e.g. to try a wrong gauge)
   /// GNSS/SLAM: fraction of the gap between the matched and the FIX-derived position closed at each sweep

@@ -3,7 +3,7 @@
 // value for the odometry's level prior; a gauge that is missing or wrong (rivermap-import writes 0 unless told)
 // is replaced by the measurement:
 //  - before the odometry starts, from its first sweeps at RTK FIX epochs, each searched for the water plane
-//    from the mounting's up axis and height (no odometry needed): the level the odometry then uses;
+//    from the mounting's up axis and height (no odometry needed): what checks the gauge for the level prior;
 //  - after the run, from every sweep seeded by a FIX whose match found the water plane: the pass's level and
 //    its change during the pass (the tide), for the report.
 #include <optional>
@@ -12,8 +12,8 @@
 
 #include "client/positioning/gnss_observation.hpp"
 #include "client/positioning/pose_track.hpp"
-#include "shared/registration/water_level.hpp"
 #include "shared/dataset/pass_dataset.hpp"
+#include "shared/registration/water_level.hpp"
 #include "shared/registration/water_plane.hpp"
 
 namespace rivermap::pipeline {

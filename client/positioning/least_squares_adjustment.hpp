@@ -6,8 +6,7 @@
 //  - odometry between consecutive nodes: the relative translation in the first node's LiDAR frame and the
 //    relative yaw, r = [R_odom_i^T Rz(-theta_i)(p_j - p_i) - t_ij ; theta_j - theta_i], with the odometry's
 //    information (sigmas per metre and per radian, the scan matching's own per-edge covariance added where
-//    given, marginalised to these 4 components), under a robust loss so that a slipped match
-//    is let go;
+//    given, marginalised to these 4 components), under a robust loss so that a slipped match is let go;
 //  - GNSS antenna observations through the lever arm, r = p_k + Rz(theta_k) R_odom_k v_k - z, whitened by
 //    their sigmas (FIX and FLOAT by default, FLOAT down-weighted), under a robust loss so that a wrong FIX
 //    cannot pull the solution (iteratively reweighted);
@@ -18,7 +17,8 @@
 //    at zero by default (see yaw_bias_sigma_rad_per_m).
 // Solved by Gauss-Newton on the sparse normal equations (Eigen SimplicialLDLT), started from the paper's
 // offline trajectory; when that lets an odometry edge go (a slipped match), the wrong-FIX rejection is run
-// again with the odometry broken there, and the pass adjusted once more. Frames between keyframes get the odometry with the correction interpolated.
+// again with the odometry broken there, and the pass adjusted once more. Frames between keyframes get the
+// odometry with the correction interpolated.
 #include <Eigen/Core>
 #include <functional>
 #include <optional>

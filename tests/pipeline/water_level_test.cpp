@@ -87,7 +87,7 @@ TEST_P(pipeline_water_level, MeasuredFromTheBoatAndAWrongGaugeChangesNothing) {
 INSTANTIATE_TEST_SUITE_P(Passes, pipeline_water_level,
                          ::testing::Values(Case{"easy", "survey"}, Case{"easy", "navigation"}, Case{"river", "survey"},
                                            Case{"river", "navigation"}),
-                         [](const auto& info) { return std::string(info.param.profile) + "_" + info.param.pass; });
+                         [](const auto& test_info) { return std::string(test_info.param.profile) + "_" + test_info.param.pass; });
 
 }  // namespace
 }  // namespace rivermap::pipeline

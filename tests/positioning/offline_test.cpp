@@ -260,7 +260,7 @@ TEST_F(positioning_offline, TheMatchesSigmasPutTheMisclosureWhereTheScansWereBli
   const LeastSquaresResult matched = adjustLeastSquares(odometry, pass.observations, pass.extrinsics, with_matches);
   report("hand-set sigmas", hand.poses);
   report("with the matches'", matched.poses);
-  // Measured 0.096 against 0.137 m; the blind third's own random walk (3 cm per sweep over 150 sweeps) is
+  // Measured 0.097 against 0.137 m; the blind third's own random walk (3 cm per sweep over 150 sweeps) is
   // the floor that no weighting removes.
   EXPECT_LT(hRmse(matched.poses, SectionGroup::kLongCover), 0.8 * hRmse(hand.poses, SectionGroup::kLongCover));
   EXPECT_LE(hRmse(matched.poses, SectionGroup::kOpenSky), hRmse(hand.poses, SectionGroup::kOpenSky) + 0.002);

@@ -104,7 +104,8 @@ class OnboardRuntime {
   std::optional<pipeline::OnlineStep> last_step_;
   std::optional<StatusPose> gnss_only_pose_;  ///< the last pose the GNSS alone gave (LiDAR silent)
   double last_sweep_host_s_ = -1.0, last_gnss_host_s_ = -1.0, last_status_host_s_ = -1e300;
-  double last_applied_scan_s_ = -1.0, last_correction_latency_ms_ = -1.0;
+  double last_applied_scan_s_ = -1.0, last_correction_latency_ms_ = -1.0, last_correction_shift_m_ = -1.0;
+  std::uint32_t catalog_map_version_ = 0;  ///< of the last tile catalog received (BoatStatus.map_version)
   int last_gnss_quality_ = 0;
   double tile_size_m_ = 0.0, next_tile_request_host_s_ = 0.0;
   std::optional<map::TileId> last_tile_;

@@ -69,6 +69,7 @@ void OnboardRuntime::applyCorrections() {
       row.verdict = positioning::toString(verdict);
       const Eigen::Isometry3d moved = localizer_.corrector().T_map_odom() * before.inverse() * last_step_->T_map_lidar;
       row.shift_m = (moved.translation() - last_step_->T_map_lidar.translation()).norm();
+      last_correction_shift_m_ = row.shift_m;
       const bool applied = verdict == positioning::CorrectionVerdict::kApplied;
       (applied ? stats_.applied : stats_.refused)++;
       if (applied) last_applied_scan_s_ = std::max(last_applied_scan_s_, c.scan_stamp_s);
@@ -84,7 +85,10 @@ void OnboardRuntime::applyCorrections() {
 
 void OnboardRuntime::fetchTiles(const Eigen::Vector3d& position_m) {
   if (!tiles_ || !link_) return;
-  if (auto catalog = link_->takeCatalog()) tile_size_m_ = catalog->tile_size_m;
+  if (auto catalog = link_->takeCatalog()) {
+    tile_size_m_ = catalog->tile_size_m;
+    catalog_map_version_ = catalog->map_version;
+  }
   link_->takeChunks([&](const rivermap_msg_TileChunk& chunk) { tiles_->accept(chunk); });
   if (tile_size_m_ <= 0.0) return;
   const double now_s = steadySeconds();
@@ -151,6 +155,8 @@ void OnboardRuntime::publishStatus(const SensorHealth& health) {
   status.corrections_refused = static_cast<std::uint32_t>(stats_.refused);
   status.last_correction_age_s = lastCorrectionAge_s();
   status.last_correction_latency_ms = last_correction_latency_ms_;
+  status.last_correction_shift_m = last_correction_shift_m_;
+  status.map_version = catalog_map_version_;
   status.tiles_held = tiles_ ? static_cast<std::uint32_t>(tiles_->held().size()) : 0u;
   status.sensor_faults = faults_;
   status.sweeps_processed = static_cast<std::uint32_t>(stats_.sweeps);

@@ -292,6 +292,7 @@ void ShoreServer::publishStatus(double now_s) {
     std::lock_guard<std::mutex> lock(mutex_);
     status.requests_answered = counters_.answered;
     status.requests_rejected = counters_.rejected;
+    status.requests_busy = counters_.busy;
     status.boats_seen = static_cast<std::uint32_t>(boats_.size());
     for (const auto& [name, record] : boats_) fleet.push_back(record.entry);
   }

@@ -14,14 +14,15 @@ add_subdirectory(client)   # onboard client
 add_subdirectory(server)   # shore server
 add_subdirectory(tests)    # unit, CLI and integration tests; benchmarks in tests/bench
 
-# `cmake --install build` (prefix /usr/local): the programs a boat and a shore server run, their systemd
+# `cmake --install build` (prefix /usr/local): the programs a boat and a shore server run, the console's page, their systemd
 # units (where systemd looks for local units), an example boat configuration, the DDS profiles and the docs
 # (docs/live-boat.md, "Install a boat").
 include(GNUInstallDirs)
-install(TARGETS rivermap-client rivermap-server rivermap-import rivermap-map rivermap-replay rivermap-eval
+install(TARGETS rivermap-client rivermap-server rivermap-console rivermap-import rivermap-map rivermap-replay rivermap-eval
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY "${PROJECT_BINARY_DIR}/console_web/" DESTINATION ${CMAKE_INSTALL_DATADIR}/rivermap/console_web)
 install(FILES deploy/systemd/rivermap-server.service deploy/systemd/rivermap-client@.service
-  DESTINATION lib/systemd/system)
+  deploy/systemd/rivermap-console.service DESTINATION lib/systemd/system)
 install(FILES deploy/boat/boat-1.yaml deploy/dds/field.xml deploy/dds/loopback.xml
   DESTINATION ${CMAKE_INSTALL_DATADIR}/rivermap/examples)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

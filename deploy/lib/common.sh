@@ -19,6 +19,8 @@ ensure_packages() {
       missing+=("$pkg")
     fi
   done
+  # NodeSource's nodejs brings npm; Debian's nodejs has it as its own package.
+  command -v npm >/dev/null || missing+=(npm)
   [ ${#missing[@]} -eq 0 ] && return 0
   log "installing missing packages: ${missing[*]}"
   local sudo=""

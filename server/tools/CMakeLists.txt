@@ -2,3 +2,4 @@
 add_subdirectory(rivermap-map)
 add_subdirectory(rivermap-relocalize)
 add_subdirectory(rivermap-server)
+add_subdirectory(rivermap-console)

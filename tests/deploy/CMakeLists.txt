@@ -4,4 +4,4 @@ add_test(NAME deploy_systemd_units_verify
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/verify_units.sh" "${PROJECT_SOURCE_DIR}/deploy/systemd" "${PROJECT_BINARY_DIR}/bin"
           "${CMAKE_CURRENT_BINARY_DIR}/units")
 set_tests_properties(deploy_systemd_units_verify PROPERTIES PASS_REGULAR_EXPRESSION
-  "verified: rivermap-client@boat-1.service rivermap-server.service" TIMEOUT 60)
+  "verified: rivermap-client@boat-1.service rivermap-console.service rivermap-server.service" TIMEOUT 60)

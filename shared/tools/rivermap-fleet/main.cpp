@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <thread>
 
@@ -30,6 +31,7 @@ struct Options {
   std::string map, out = "fleet", profile;
   std::vector<std::string> boats;
   double restart_after_s = 0.0, server_down_s = 3.0;
+  int console_port = -1;  ///< negative: no console
   std::size_t workers = 2;
   bool live = false;
   rivermap::fleet::FleetSettings fleet;
@@ -58,6 +60,33 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--workers", o.workers, "server worker threads")->capture_default_str();
   app.add_option("--restart-server-after", o.restart_after_s, "kill the server (SIGKILL) after this many seconds and start it again");
   app.add_option("--server-down", o.server_down_s, "how long the killed server stays down [s]")->capture_default_str();
+  app.add_option("--console", o.console_port,
+                 "also start rivermap-console on this port of 127.0.0.1 (0: any free one) and print its URL; its log is\n"
+                 "<out>/console.log");
+}
+
+// Starts rivermap-console beside the fleet and waits (10 s at most) for the URL it prints once it listens.
+std::unique_ptr<rivermap::ChildProcess> startConsole(const Options& o, const rivermap::fleet::FleetSettings& fleet) {
+  if (o.console_port < 0) return nullptr;
+  const fs::path log = fleet.out / "console.log";
+  fs::remove(log);
+  std::vector<std::string> argv{(fleet.bin / "rivermap-console").string(), "--dds-profile", fleet.dds_profile.string(),
+                                "--port", std::to_string(o.console_port)};
+  if (!o.map.empty()) argv.insert(argv.end(), {"--map", o.map});
+  auto console = std::make_unique<rivermap::ChildProcess>(argv, fleet.env, log.string());
+  for (const double until_s = rivermap::steadySeconds() + 10.0; rivermap::steadySeconds() < until_s;) {
+    std::ifstream in(log);
+    for (std::string line; std::getline(in, line);) {
+      const std::size_t at = line.find("http://");
+      if (line.find("listening on") != std::string::npos && at != std::string::npos) {
+        std::fprintf(stderr, "rivermap-fleet: console at %s\n", line.substr(at).c_str());
+        return console;
+      }
+    }
+    if (!console->running()) break;
+    std::this_thread::sleep_for(100ms);
+  }
+  throw rivermap::InputError("rivermap-console did not start (see " + log.string() + ")");
 }
 
 // Starts the live clients, waits until each says it is sailing, then starts every boat's streams.
@@ -105,6 +134,7 @@ int run(Options& o) {
   };
   fs::remove(fleet.out / "server.log");
   auto server = startServer();
+  auto console = startConsole(o, fleet);
   std::fprintf(stderr, "rivermap-fleet: %s, %zu boats%s, DDS tag %s\n", fleet.server ? ("server on " + o.map).c_str() : "no server",
                boats.size(), o.live ? " through the live path" : "", tag.c_str());
   if (o.live)
@@ -131,6 +161,13 @@ int run(Options& o) {
   }
   topics.stop();
   int failures = 0;
+  if (console) {
+    console->signal(SIGTERM);
+    if (console->wait(10s) != 0) {
+      std::fprintf(stderr, "rivermap-fleet: the console did not stop cleanly (see %s/console.log)\n", o.out.c_str());
+      ++failures;
+    }
+  }
   if (server) {
     server->signal(SIGTERM);
     if (server->wait(15s) != 0) {
@@ -165,7 +202,7 @@ int main(int argc, char** argv) {
       "ground truth) and the correction latency. Outputs go to --out: <boat>.tum (+ .sweeps.csv, .corrections.csv,\n"
       "live: .status.csv), <boat>.eval.json, <boat>.log, server.log; live also <boat>.yaml, .replay.log, .gpsd.log.\n"
       "The fleet also records what the boats publish, as a console would: <boat>.topic_status.csv (rivermap/boat_status)\n"
-      "and <boat>.topic_pose.csv (rivermap/boat_pose).\n"
+      "and <boat>.topic_pose.csv (rivermap/boat_pose). --console also starts the shore console (rivermap-console).\n"
       "Example: rivermap-fleet --map out/demo/map --boat boat-1=out/demo/navigation --boat boat-2=out/demo/survey"};
   Options options;
   addOptions(app, options);

@@ -236,7 +236,11 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 void HttpServer::Impl::accept() {
   acceptor.async_accept([this](beast::error_code error, tcp::socket socket) {
     if (error == asio::error::operation_aborted) return;
-    if (!error) std::make_shared<HttpSession>(std::move(socket), *this)->read();
+    if (!error) {
+      beast::error_code ignored;
+      socket.set_option(tcp::no_delay(true), ignored);  // live messages go out at once, not after the peer's delayed ACK
+      std::make_shared<HttpSession>(std::move(socket), *this)->read();
+    }
     accept();
   });
 }

@@ -52,3 +52,13 @@ set_tests_properties(onboard_bench_live_smoke PROPERTIES FIXTURES_REQUIRED onboa
 rivermap_program(bench_adjustment SOURCES bench_adjustment.cpp DEPS rivermap::pipeline CLI11::CLI11)
 add_test(NAME positioning_bench_adjustment_smoke COMMAND bench_adjustment --runs 1)
 set_tests_properties(positioning_bench_adjustment_smoke PROPERTIES PASS_REGULAR_EXPRESSION "with the matches' covariance")
+
+# The console under 50 boats' telemetry (poses 10 Hz, status 1 Hz): sample-to-WebSocket delay against a plain
+# DDS reader in its own process, the console's CPU, the page's frame time in Chromium, e.g.
+#   build/bin/bench_console --boats 50
+find_package(Boost 1.74 REQUIRED)
+rivermap_program(bench_console SOURCES bench_console.cpp DEPS rivermap::dds Boost::headers nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_definitions(bench_console PRIVATE RIVERMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bench_console rivermap-console)
+add_test(NAME console_bench_smoke COMMAND bench_console --boats 5 --seconds 3 --warmup 1 --no-browser)
+set_tests_properties(console_bench_smoke PROPERTIES PASS_REGULAR_EXPRESSION "rivermap-console WebSocket" TIMEOUT 120)

@@ -28,6 +28,9 @@ const char* correctionStatusName(rivermap_msg_CorrectionStatus status) {
 // A number for JSON: NaN and infinities become null rather than invalid JSON.
 json number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
+// The status topics say "none yet" with a negative value; JSON says it with null.
+json numberOrNone(double value) { return value >= 0.0 ? number(value) : json(nullptr); }
+
 json poseJson(const PoseSample& pose, const ClockMap& clock) {
   return {{"x_m", number(pose.x_m)},
           {"y_m", number(pose.y_m)},
@@ -60,9 +63,9 @@ json boatRow(const std::string& name, const BoatRecord& boat, const ClockMap& cl
     row["uploads_sent"] = s.uploads_sent;
     row["corrections_applied"] = s.corrections_applied;
     row["corrections_refused"] = s.corrections_refused;
-    row["last_correction"] = {{"age_s", number(s.last_correction_age_s)},
-                              {"latency_ms", number(s.last_correction_latency_ms)},
-                              {"shift_m", number(s.last_correction_shift_m)}};
+    row["last_correction"] = {{"age_s", numberOrNone(s.last_correction_age_s)},
+                              {"latency_ms", numberOrNone(s.last_correction_latency_ms)},
+                              {"shift_m", numberOrNone(s.last_correction_shift_m)}};
     row["map_version"] = s.map_version;
     row["tiles_held"] = s.tiles_held;
     row["sensor_faults"] = s.sensor_faults;
@@ -146,8 +149,8 @@ std::optional<json> boatJson(const FleetView& view, const std::string& name, con
   for (const auto& p : boat.history)
     history.push_back({{"utc_s", clock.utc(p.host_s)},
                        {"sigma_xy_m", number(p.sigma_xy_m)},
-                       {"correction_shift_m", number(p.correction_shift_m)},
-                       {"correction_latency_ms", number(p.correction_latency_ms)},
+                       {"correction_shift_m", numberOrNone(p.correction_shift_m)},
+                       {"correction_latency_ms", numberOrNone(p.correction_latency_ms)},
                        {"corrections_refused", p.corrections_refused}});
   out["history"] = std::move(history);
   json corrections = json::array();

@@ -8,7 +8,7 @@
 namespace rivermap::console {
 
 struct TopViewSettings {
-  double cell_m = 0.25;
+  double cell_m = 0.5;  ///< coarse enough that a wall stays a visible line when the map is zoomed out
   double z_low_m = 0.0;   ///< the colour ramp's ends (the map's band)
   double z_high_m = 1.0;
 };

@@ -226,7 +226,9 @@ TEST(ConsoleJson, BoatDetailAndLiveMessage) {
   FleetView view;
   AlertMonitor alerts({}, 0.0);
   view.onBoatPose(pose("boat-1", 3.0, 4.0, 0.0, 0.01, 0.01), 10.0);
-  view.onBoatStatus(status("boat-1", rivermap_msg_MODE_OUTDOOR), 10.0);
+  auto first = status("boat-1", rivermap_msg_MODE_OUTDOOR);
+  first.last_correction_shift_m = -1.0;  // none yet
+  view.onBoatStatus(first, 10.0);
   view.onBoatPose(pose("boat-2", 1.0, 1.0, 0.0, std::nan(""), 0.01), 12.0);
   const ClockMap clock{12.0, 1000.0};
   EXPECT_FALSE(boatJson(view, "boat-9", clock).has_value());
@@ -236,6 +238,8 @@ TEST(ConsoleJson, BoatDetailAndLiveMessage) {
   EXPECT_DOUBLE_EQ(detail["age_s"].get<double>(), 2.0);
   EXPECT_DOUBLE_EQ(detail["history"][0]["utc_s"].get<double>(), 1010.0);
   EXPECT_EQ(detail["map_version"], 3);
+  EXPECT_TRUE(detail["last_correction"]["shift_m"].is_null());
+  EXPECT_DOUBLE_EQ(detail["last_correction"]["age_s"].get<double>(), 1.0);
   const auto live = liveJson(view, alerts, clock, 11.0);  // only what changed after 11 s
   ASSERT_EQ(live["boats"].size(), 1u);
   EXPECT_EQ(live["boats"][0]["boat_id"], "boat-2");

@@ -1,5 +1,6 @@
 #include "client/link/tile_cache.hpp"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "shared/core/input_error.hpp"
@@ -63,6 +64,19 @@ std::vector<std::string> TileCache::takeErrors() {
   return out;
 }
 
+// Why a chunk's header cannot be right (empty when it can): its size and chunk count must agree, within bounds.
+std::string TileCache::headerProblem(const rivermap_msg_TileChunk& chunk, bool in_flight) const {
+  if (chunk.total_bytes > kMaxFileBytes)
+    return "chunk claims a file of " + std::to_string(chunk.total_bytes) + " bytes, more than " + std::to_string(kMaxFileBytes);
+  const std::uint64_t expected_chunks =
+      (static_cast<std::uint64_t>(chunk.total_bytes) + rivermap_msg_kMaxChunkBytes - 1) / rivermap_msg_kMaxChunkBytes;
+  if (chunk.chunk_count != std::max<std::uint64_t>(1, expected_chunks))
+    return "chunk_count " + std::to_string(chunk.chunk_count) + " does not fit total_bytes " + std::to_string(chunk.total_bytes);
+  if (!in_flight && assembling_.size() >= kMaxInFlight)
+    return "more than " + std::to_string(kMaxInFlight) + " files in flight";
+  return {};
+}
+
 void TileCache::accept(const rivermap_msg_TileChunk& chunk) {
   if (chunk.chunk_count == 0) {
     ++stats_.up_to_date_replies;
@@ -72,6 +86,11 @@ void TileCache::accept(const rivermap_msg_TileChunk& chunk) {
   stats_.bytes_received += chunk.data._length;
   const map::TileId id{chunk.tile.ix, chunk.tile.iy};
   const auto key = std::make_pair(id, static_cast<int>(chunk.file));
+  if (const std::string why = headerProblem(chunk, assembling_.count(key) > 0); !why.empty()) {
+    ++stats_.rejected_files;
+    errors_.push_back(map::tileStem(id) + ": " + why);
+    return;
+  }
   Assembly& a = assembling_[key];
   if (a.version != chunk.tile.version || a.chunk_count != chunk.chunk_count || a.total_bytes != chunk.total_bytes) {
     a = Assembly{};  // a new version (or a restarted transfer) replaces what was assembled

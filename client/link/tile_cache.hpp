@@ -25,6 +25,12 @@ struct TileCacheStats {
 
 class TileCache {
  public:
+  /// A chunk whose header claims a bigger file is refused before anything is allocated (a 50 m tile's PCD is
+  /// about 1 MB; anyone on the domain could otherwise make the boat allocate 4 GiB with one chunk).
+  static constexpr std::uint32_t kMaxFileBytes = 64u * 1024u * 1024u;
+  /// Files being reassembled at once; a chunk of one more is refused until one completes or fails.
+  static constexpr std::size_t kMaxInFlight = 64;
+
   /// Opens (or creates) the folder; held.json entries whose files are missing or fail their checksum are
   /// dropped (they will be fetched again). Throws InputError for an unreadable held.json.
   explicit TileCache(std::filesystem::path folder);
@@ -49,6 +55,7 @@ class TileCache {
     std::string pcd_sha256, bt_sha256;
   };
   void writeIndex() const;
+  std::string headerProblem(const rivermap_msg_TileChunk& chunk, bool in_flight) const;
   std::filesystem::path filePath(map::TileId id, rivermap_msg_TileFile file) const;
 
   std::filesystem::path folder_;

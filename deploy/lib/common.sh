@@ -41,3 +41,16 @@ build_rivermap() {
   log "building with -j$JOBS"
   cmake --build "$BUILD_DIR" -j"$JOBS"
 }
+
+# The fuzz tree (build-fuzz): clang with ASan + UBSan and libFuzzer; only the harnesses and what they link are
+# built (docs/fuzzing.md). Configured once, then built incrementally.
+FUZZ_BUILD_DIR="${FUZZ_BUILD_DIR:-$RIVERMAP_ROOT/build-fuzz}"
+build_fuzzers() {
+  if [ ! -f "$FUZZ_BUILD_DIR/CMakeCache.txt" ]; then
+    log "configuring $FUZZ_BUILD_DIR (clang, ASan + UBSan, libFuzzer)"
+    cmake -S "$RIVERMAP_ROOT" -B "$FUZZ_BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIVERMAP_FUZZ=ON \
+      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
+  fi
+  log "building the fuzz harnesses with -j$JOBS"
+  cmake --build "$FUZZ_BUILD_DIR" -j"$JOBS" --target rivermap_fuzzers
+}

@@ -8,7 +8,7 @@ namespace rivermap::io {
 nlohmann::json parseJson(std::string_view text, const std::string& where) {
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
+  } catch (const nlohmann::json::exception& error) {  // parse_error, and out_of_range for a number overflow
     throw InputError(where + ": not valid JSON: " + error.what());
   }
 }

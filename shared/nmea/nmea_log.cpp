@@ -111,7 +111,7 @@ NmeaParser::Epoch& NmeaParser::epochAt(double time_of_day_s, std::vector<GnssFix
 }
 
 NmeaParser::Epoch& NmeaParser::currentEpoch() {
-  if (!epoch_) epoch_.emplace();
+  if (!epoch_) epoch_ = Epoch{};  // not emplace(): clang cannot tell yet that the nested Epoch is default-constructible
   return *epoch_;
 }
 

@@ -50,7 +50,8 @@ LaserCalibration readLaser(const YAML::Node& node, const std::string& where) {
   if (!node.IsMap()) throw InputError(where + ": not a map");
   LaserCalibration laser;
   const double id = number(node, "laser_id", where, true);
-  if (id != std::floor(id) || id < 0) throw InputError(where + ": laser_id " + std::to_string(id) + " is no index");
+  // Bounded before the cast (no Velodyne has 1024 lasers): a larger double does not fit an int.
+  if (id != std::floor(id) || id < 0 || id >= 1024) throw InputError(where + ": laser_id " + std::to_string(id) + " is no index");
   laser.laser_id = static_cast<int>(id);
   laser.rot_correction_rad = number(node, "rot_correction", where, true);
   laser.vert_correction_rad = number(node, "vert_correction", where, true);
@@ -84,18 +85,7 @@ std::vector<LaserCalibration> byLaserId(const std::vector<LaserCalibration>& rea
   return lasers;
 }
 
-}  // namespace
-
-VelodyneCalibration readVelodyneCalibration(const std::filesystem::path& path, VelodyneModel model) {
-  const std::string where = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::BadFile&) {
-    throw InputError(where + ": cannot open");
-  } catch (const YAML::Exception& error) {
-    throw InputError(where + ": YAML: " + error.what());
-  }
+VelodyneCalibration calibrationFromYaml(const YAML::Node& root, const std::string& where, VelodyneModel model) {
   const YAML::Node lasers = root["lasers"];
   if (!lasers || !lasers.IsSequence()) throw InputError(where + ": missing field 'lasers' (a sequence of lasers)");
   const int count = laserCount(model);
@@ -117,6 +107,19 @@ VelodyneCalibration readVelodyneCalibration(const std::filesystem::path& path, V
   calibration.lasers = byLaserId(read, count, where, model);
   assignRingsByElevation(calibration);
   return calibration;
+}
+
+}  // namespace
+
+VelodyneCalibration readVelodyneCalibration(const std::filesystem::path& path, VelodyneModel model) {
+  const std::string where = path.string();
+  try {
+    return calibrationFromYaml(YAML::LoadFile(path.string()), where, model);
+  } catch (const YAML::BadFile&) {
+    throw InputError(where + ": cannot open");
+  } catch (const YAML::Exception& error) {  // also a document of another shape (a scalar where a map belongs)
+    throw InputError(where + ": YAML: " + error.what());
+  }
 }
 
 VelodyneCalibration nominalCalibration(VelodyneModel model) {

@@ -123,6 +123,9 @@ TEST_F(dataset_manifest_errors, EachMistakeIsNamed) {
   EXPECT_CONTAINS(malformed, "JSON");
   EXPECT_CONTAINS(errorFor(replaced(good, "\"pass\": \"navigation\"", "\"pas\": \"navigation\"")), "'pass'");
   EXPECT_CONTAINS(errorFor(replaced(good, "\"seed\": 7", "\"seed\": \"seven\"")), "'seed'");
+  // A number beyond a double (found by fuzz_text_files): nlohmann's out_of_range must not escape.
+  const std::string overflow = errorFor(replaced(good, "\"seed\": 7", "\"seed\": 0.5e5860349"));
+  EXPECT_CONTAINS(overflow, "manifest.json: not valid JSON");
   EXPECT_CONTAINS(errorFor(replaced(good, "\"format_version\": 1", "\"format_version\": 2")), "format_version");
   EXPECT_CONTAINS(errorFor(replaced(good, "\"format\": \"rivermap-pass\"", "\"format\": \"other\"")), "format");
   EXPECT_CONTAINS(errorFor(replaced(good, "\"frames_dir\": \"lidar/vlp16\"", "\"frames\": \"lidar/vlp16\"")),

@@ -77,6 +77,11 @@ TEST_F(velodyne_VelodyneCalibrationErrors, BrokenFilesNameTheFileAndTheLaser) {
                   "field 'rot_correction' is not a number ('abc')");
   EXPECT_CONTAINS(read("syntax.yaml", "lasers: [ {laser_id: 0"), "syntax.yaml: YAML");
   EXPECT_CONTAINS(read("nolasers.yaml", "num_lasers: 16\n"), "missing field 'lasers'");
+  // A document of another shape (found by fuzz_velodyne_calibration): yaml-cpp's own exception must not escape.
+  const std::string scalar = read("scalar.yaml", "distance_resolulaser_idistance_0re");
+  EXPECT_EQ(scalar.find("(not an InputError)"), std::string::npos) << scalar;
+  EXPECT_CONTAINS(scalar, "scalar.yaml");
+  EXPECT_CONTAINS(read("huge.yaml", "lasers:\n- {laser_id: 6.77e9, rot_correction: 0, vert_correction: 0}\n"), "is no index");
   EXPECT_CONTAINS(test::errorOf([] { readVelodyneCalibration("/nonexistent/calib.yaml", VelodyneModel::kVlp16); }),
                   "/nonexistent/calib.yaml: cannot open");
 }

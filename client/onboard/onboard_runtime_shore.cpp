@@ -17,18 +17,6 @@ namespace {
 constexpr double kTileRequestPeriod_s = 10.0;  ///< asked again now and then, in case an answer was lost
 constexpr double kPacketLossFault = 0.05;
 
-const char* correctionStatus(rivermap_msg_CorrectionStatus status) {
-  switch (status) {
-    case rivermap_msg_CORRECTION_OK: return "ok";
-    case rivermap_msg_CORRECTION_DEGENERATE: return "degenerate";
-    case rivermap_msg_CORRECTION_NO_MAP: return "no_map";
-    case rivermap_msg_CORRECTION_FAILED: return "failed";
-    case rivermap_msg_CORRECTION_REJECTED: return "rejected";
-    case rivermap_msg_CORRECTION_BUSY: return "busy";
-  }
-  return "?";
-}
-
 }  // namespace
 
 void OnboardRuntime::tick(const SensorHealth& health) {
@@ -57,7 +45,7 @@ void OnboardRuntime::applyCorrections() {
     if (c.status != rivermap_msg_CORRECTION_REJECTED && c.status != rivermap_msg_CORRECTION_BUSY)
       stats_.server_ms.push_back(c.processing_ms);
     row.server_ms = c.processing_ms;
-    row.status = correctionStatus(c.status);
+    row.status = dds::toString(c.status);
     ++stats_.by_status[row.status];
     ++stats_.answered;
     row.verdict = "not applied";

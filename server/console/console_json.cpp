@@ -13,17 +13,6 @@ using nlohmann::json;
 
 namespace {
 
-const char* correctionStatusName(rivermap_msg_CorrectionStatus status) {
-  switch (status) {
-    case rivermap_msg_CORRECTION_OK: return "ok";
-    case rivermap_msg_CORRECTION_DEGENERATE: return "degenerate";
-    case rivermap_msg_CORRECTION_NO_MAP: return "no_map";
-    case rivermap_msg_CORRECTION_FAILED: return "failed";
-    case rivermap_msg_CORRECTION_REJECTED: return "rejected";
-    case rivermap_msg_CORRECTION_BUSY: return "busy";
-  }
-  return "unknown";
-}
 
 // A number for JSON: NaN and infinities become null rather than invalid JSON.
 json number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
@@ -87,10 +76,10 @@ json boatRow(const std::string& name, const BoatRecord& boat, const ClockMap& cl
                      {"corrections_ok", f.corrections_ok},
                      {"corrections_not_ok", f.corrections_not_ok},
                      {"rejected", f.rejected},
-                     {"last_status", correctionStatusName(static_cast<rivermap_msg_CorrectionStatus>(f.last_status))},
+                     {"last_status", dds::toString(static_cast<rivermap_msg_CorrectionStatus>(f.last_status))},
                      {"last_processing_ms", number(f.last_processing_ms)}};
   }
-  if (!boat.corrections.empty()) row["last_answer"] = correctionStatusName(boat.corrections.back().status);
+  if (!boat.corrections.empty()) row["last_answer"] = dds::toString(boat.corrections.back().status);
   return row;
 }
 
@@ -158,7 +147,7 @@ std::optional<json> boatJson(const FleetView& view, const std::string& name, con
     corrections.push_back({{"utc_s", clock.utc(c.host_s)},
                            {"scan_stamp_utc_s", c.scan_stamp_s},
                            {"request_id", c.request_id},
-                           {"status", correctionStatusName(c.status)},
+                           {"status", dds::toString(c.status)},
                            {"reason", c.reason},
                            {"x_m", number(c.x_m)},
                            {"y_m", number(c.y_m)},

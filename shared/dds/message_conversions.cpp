@@ -49,4 +49,16 @@ Matrix6d toCovariance(const rivermap_msg_PoseWithCovariance& pose) {
   return covariance;
 }
 
+const char* toString(rivermap_msg_CorrectionStatus status) {
+  switch (status) {
+    case rivermap_msg_CORRECTION_OK: return "ok";
+    case rivermap_msg_CORRECTION_DEGENERATE: return "degenerate";
+    case rivermap_msg_CORRECTION_NO_MAP: return "no_map";
+    case rivermap_msg_CORRECTION_FAILED: return "failed";
+    case rivermap_msg_CORRECTION_REJECTED: return "rejected";
+    case rivermap_msg_CORRECTION_BUSY: return "busy";
+  }
+  return "unknown";
+}
+
 }  // namespace rivermap::dds

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include "rivermap/common.h"
+#include "rivermap/relocalization.h"
 
 namespace rivermap::dds {
 
@@ -14,6 +15,9 @@ double toSeconds(const rivermap_msg_Stamp& stamp);
 void toMessage(const Eigen::Isometry3d& T, const Matrix6d& covariance, rivermap_msg_PoseWithCovariance& out);
 Eigen::Isometry3d toIsometry(const rivermap_msg_Pose& pose);
 Matrix6d toCovariance(const rivermap_msg_PoseWithCovariance& pose);
+
+/// "ok", "degenerate", "no_map", "failed", "rejected", "busy" ("unknown" for a value this build does not know).
+const char* toString(rivermap_msg_CorrectionStatus status);
 
 /// Copies a string into a bounded IDL char array, truncating, always terminated.
 template <std::size_t N>

@@ -404,6 +404,26 @@ void decodeCompressed(std::string_view payload, const PcdHeader& header, const S
   decodeBinary(plain.data(), s, out);
 }
 
+// A header may claim any number of points; the data after it bounds how many it can hold: a binary point
+// takes its record size, an ascii one at least two bytes (a digit and a line end; the decoder then names the
+// point that is short), and LZF expands at most 132-fold (a 2-byte back-reference copies up to 264 bytes).
+void checkPayloadCanHold(const PcdHeader& header, std::string_view payload, const std::string& where) {
+  const std::size_t record_bytes = pointBytes(header.fields);
+  std::size_t at_most = 0;
+  switch (header.data) {
+    case DataKind::kAscii: at_most = payload.size() / 2; break;
+    case DataKind::kBinary: {
+      const std::size_t expected = header.points * record_bytes;
+      if (payload.size() < expected) throw InputError(where + ": " + expectedBytes(expected, payload.size(), "point data"));
+      return;
+    }
+    case DataKind::kBinaryCompressed: at_most = 132 * payload.size() / std::max<std::size_t>(1, record_bytes); break;
+  }
+  if (header.points > at_most)
+    throw InputError(where + ": field POINTS: " + std::to_string(header.points) + " points, but the " +
+                     std::to_string(payload.size()) + " bytes of data after the header hold at most " + std::to_string(at_most));
+}
+
 // ------------------------------------------------------------------------------------------------ write
 
 std::string headerText(std::string_view fields, std::string_view sizes, std::string_view types,
@@ -438,17 +458,13 @@ void readLidarPcd(const std::filesystem::path& path, LidarCloud& out) {
   const PcdHeader header = parseHeader(file, where);
   const Sources sources = sourcesOf(header, where);
   const std::string_view payload = file.substr(header.data_offset_bytes);
+  checkPayloadCanHold(header, payload, where);  // before the points are allocated: WIDTH may be anything
   out.clear();  // keeps the capacity
   out.resize(header.points);
   if (header.points == 0) return;
   switch (header.data) {
     case DataKind::kAscii: decodeAscii(payload, header, sources, out, where); return;
-    case DataKind::kBinary: {
-      const std::size_t expected = header.points * pointBytes(header.fields);
-      if (payload.size() < expected) throw InputError(where + ": " + expectedBytes(expected, payload.size(), "point data"));
-      decodeBinary(payload.data(), sources, out);
-      return;
-    }
+    case DataKind::kBinary: decodeBinary(payload.data(), sources, out); return;  // its size was checked above
     case DataKind::kBinaryCompressed: decodeCompressed(payload, header, sources, out, where); return;
   }
 }

@@ -71,6 +71,8 @@ try {
   const names = Object.keys(await positions(page)).sort();
   check(names.join(",") === "boat-1,boat-2,boat-3", `the table lists boat-1, boat-2 and boat-3 (${names.join(", ")})`);
 
+  await until("a position for every boat", async () =>
+    Object.values(await positions(page)).every(([x, y]) => Number.isFinite(x) && Number.isFinite(y)), 30000);
   const before = await positions(page);
   await page.waitForTimeout(3000);
   const after = await positions(page);

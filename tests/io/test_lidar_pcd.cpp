@@ -231,6 +231,15 @@ TEST_F(PcdErrorTest, TruncatedBinaryData) {
   EXPECT_CONTAINS(message, "expected 66 bytes of point data, file has 56");
 }
 
+TEST_F(PcdErrorTest, AHeaderClaimingMorePointsThanItsDataIsRefusedBeforeAllocating) {
+  // Found by fuzz_pcd: WIDTH 309865383 over two bytes of ascii data took seconds (and gigabytes) to refuse.
+  const std::string text = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                           "WIDTH 309865383\nHEIGHT 1\nPOINTS 309865383\nDATA ascii\n0\n";
+  const std::string message = readError(writeText("huge.pcd", text));
+  EXPECT_CONTAINS(message, "huge.pcd: field POINTS: 309865383 points");
+  EXPECT_CONTAINS(message, "hold at most 1");
+}
+
 TEST_F(PcdErrorTest, NonNumericHeaderValue) {
   const std::string message = readError(edited("WIDTH 3", "WIDTH three"));
   EXPECT_CONTAINS(message, path("bad.pcd").string());

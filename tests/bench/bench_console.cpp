@@ -10,10 +10,6 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
-#include <boost/asio/connect.hpp>
-#include <boost/asio/ip/tcp.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -28,6 +24,7 @@
 #include "shared/dds/dds_profile.hpp"
 #include "shared/dds/message_conversions.hpp"
 #include "shared/dds/participant.hpp"
+#include "tests/support/console_websocket.hpp"
 
 namespace {
 
@@ -133,21 +130,14 @@ class FleetLoad {
 // Delays of the poses as a WebSocket client of the console sees them: arrival minus the sample's stamp, once
 // per new stamp of each boat.
 std::vector<double> followWebSocket(unsigned short port, const std::atomic<bool>& stop, std::size_t* messages) {
-  namespace beast = boost::beast;
-  boost::asio::io_context io;
-  boost::asio::ip::tcp::resolver resolver(io);
-  beast::websocket::stream<boost::asio::ip::tcp::socket> ws(io);
-  boost::asio::connect(ws.next_layer(), resolver.resolve("127.0.0.1", std::to_string(port)));
-  ws.handshake("127.0.0.1", "/ws");
+  rivermap::test::ConsoleWebSocket ws(port);
   std::map<std::string, double> last_stamp;
   std::vector<double> delays_ms;
-  beast::flat_buffer buffer;
   while (!stop.load()) {
-    buffer.clear();
-    ws.read(buffer);
+    const std::string text = ws.read();
     const double now_s = rivermap::utcSeconds();
     ++*messages;
-    const auto message = nlohmann::json::parse(beast::buffers_to_string(buffer.data()));
+    const auto message = nlohmann::json::parse(text);
     for (const auto& boat : message["boats"]) {
       if (!boat["pose"].is_object()) continue;
       const double stamp_s = boat["pose"]["stamp_utc_s"].get<double>();
@@ -156,7 +146,7 @@ std::vector<double> followWebSocket(unsigned short port, const std::atomic<bool>
       last = stamp_s;
     }
   }
-  ws.close(beast::websocket::close_code::normal);
+  ws.close();
   return delays_ms;
 }
 

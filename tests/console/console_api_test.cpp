@@ -8,10 +8,6 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <boost/asio/connect.hpp>
-#include <boost/asio/ip/tcp.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -26,6 +22,7 @@
 #include "shared/dds/dds_profile.hpp"
 #include "shared/dds/message_conversions.hpp"
 #include "shared/dds/participant.hpp"
+#include "tests/support/console_websocket.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace rivermap::console {
@@ -296,25 +293,18 @@ TEST_F(ConsoleApiTest, ServerGoneIsAnAlertOnceItsStatusStops) {
 TEST_F(ConsoleApiTest, WebSocketPushesWhatChanged) {
   const unsigned short port = startConsole();
   ASSERT_NE(port, 0) << consoleLog();
-  namespace beast = boost::beast;
-  boost::asio::io_context io;
-  boost::asio::ip::tcp::resolver resolver(io);
-  beast::websocket::stream<boost::asio::ip::tcp::socket> ws(io);
-  boost::asio::connect(ws.next_layer(), resolver.resolve("127.0.0.1", std::to_string(port)));
-  ws.handshake("127.0.0.1", "/ws");
+  test::ConsoleWebSocket ws(port);
   FakeFleet fleet;
   bool seen = false;
   for (int i = 0; i < 200 && !seen; ++i) {  // the console pushes at least once a second
     fleet.publishBoat("boat-3", 5.0 + i, 1.0);
-    beast::flat_buffer buffer;
-    ws.read(buffer);
-    const json message = json::parse(beast::buffers_to_string(buffer.data()));
+    const json message = json::parse(ws.read());
     ASSERT_EQ(message["type"], "live");
     for (const auto& b : message["boats"])
       if (b["boat_id"] == "boat-3" && b["pose"].is_object()) seen = true;
   }
   EXPECT_TRUE(seen);
-  ws.close(beast::websocket::close_code::normal);
+  ws.close();
 }
 
 TEST_F(ConsoleApiTest, TokenIsAskedOfEveryRequest) {

@@ -1,7 +1,6 @@
 #include "server/console/console_json.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "shared/dds/message_conversions.hpp"
@@ -100,7 +99,7 @@ json serverJson(const FleetView& view, const ClockMap& clock) {
   json out = {{"seen", server.status.has_value()}, {"status_age_s", clock.age(server.status_host_s)}};
   if (server.status) {
     const auto& s = *server.status;
-    out["server_id"] = std::string(s.server_id, strnlen(s.server_id, sizeof s.server_id));
+    out["server_id"] = dds::fromBounded(s.server_id);
     out["uptime_s"] = s.uptime_s;
     out["map_version"] = s.map_version;
     out["tiles_total"] = s.tiles_total;
@@ -171,7 +170,7 @@ json tilesJson(const FleetView& view, const map::MapManifest* manifest) {
                  {"points", t.point_count},
                  {"pcd_bytes", t.pcd_bytes},
                  {"bt_bytes", t.bt_bytes},
-                 {"pcd_sha256", std::string(t.pcd_sha256, strnlen(t.pcd_sha256, sizeof t.pcd_sha256))}};
+                 {"pcd_sha256", dds::fromBounded(t.pcd_sha256)}};
     const map::TileEntry* entry = manifest ? manifest->findTile({t.tile.ix, t.tile.iy}) : nullptr;
     tile["top_view"] = entry != nullptr;
     if (entry) tile["bounds_m"] = {entry->bounds_min_m.x(), entry->bounds_min_m.y(), entry->bounds_min_m.z(),

@@ -2,19 +2,12 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <cstring>
 
 #include "shared/dds/message_conversions.hpp"
 
 namespace rivermap::console {
 
 namespace {
-
-// A bounded DDS string as std::string, even if a malformed sample left it without its terminating zero.
-template <std::size_t N>
-std::string boundedString(const char (&field)[N]) {
-  return std::string(field, strnlen(field, N));
-}
 
 template <typename T>
 void dropOlderThan(std::deque<T>& samples, double oldest_host_s) {
@@ -66,8 +59,8 @@ DisplayMode displayMode(rivermap_msg_PositioningMode mode, int gnss_quality) {
   return DisplayMode::kLost;  // an enum value this console does not know
 }
 
-BoatRecord* FleetView::boat(const char* id, double host_s) {
-  const std::string name(id, strnlen(id, sizeof(rivermap_msg_BoatId)));
+BoatRecord* FleetView::boat(const rivermap_msg_BoatId& id, double host_s) {
+  const std::string name = dds::fromBounded(id);
   auto found = boats_.find(name);
   if (found == boats_.end()) {
     if (name.empty() || boats_.size() >= kMaxBoats) {
@@ -156,7 +149,7 @@ void FleetView::onCorrection(const rivermap_msg_Correction& correction, double h
   entry.scan_stamp_s = dds::toSeconds(correction.scan_stamp);
   entry.request_id = correction.request_id;
   entry.status = correction.status;
-  entry.reason = boundedString(correction.reason);
+  entry.reason = dds::fromBounded(correction.reason);
   entry.x_m = correction.pose.pose.position_m[0];
   entry.y_m = correction.pose.pose.position_m[1];
   entry.fitness_m = correction.fitness_m;
@@ -168,7 +161,7 @@ void FleetView::onCorrection(const rivermap_msg_Correction& correction, double h
 }
 
 void FleetView::onCatalog(const rivermap_msg_TileCatalog& catalog, double host_s) {
-  catalog_.map_id = boundedString(catalog.map_id);
+  catalog_.map_id = dds::fromBounded(catalog.map_id);
   catalog_.map_version = catalog.map_version;
   catalog_.tile_size_m = catalog.tile_size_m;
   catalog_.tiles.assign(catalog.tiles._buffer, catalog.tiles._buffer + catalog.tiles._length);

@@ -107,7 +107,7 @@ class FleetView {
   std::size_t samplesDropped() const { return samples_dropped_; }
 
  private:
-  BoatRecord* boat(const char* id, double host_s);
+  BoatRecord* boat(const rivermap_msg_BoatId& id, double host_s);
 
   double trail_s_, history_s_;
   std::map<std::string, BoatRecord> boats_;

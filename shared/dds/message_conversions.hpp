@@ -1,6 +1,7 @@
 #pragma once
 // Between the IDL's plain C structs and the Eigen types the code works in: stamps, poses, covariances.
 #include <Eigen/Geometry>
+#include <string>
 
 #include "rivermap/common.h"
 #include "rivermap/relocalization.h"
@@ -25,6 +26,15 @@ void copyBounded(char (&field)[N], const std::string& text) {
   const std::size_t n = text.size() < N - 1 ? text.size() : N - 1;
   text.copy(field, n);
   field[n] = '\0';
+}
+
+/// A bounded IDL char array as a string, ending at its terminator or at the array's end if a malformed sample
+/// left it without one.
+template <std::size_t N>
+std::string fromBounded(const char (&field)[N]) {
+  std::size_t n = 0;
+  while (n < N && field[n] != '\0') ++n;
+  return std::string(field, n);
 }
 
 }  // namespace rivermap::dds

@@ -15,7 +15,6 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <thread>
 
 #include "rivermap/status.h"
@@ -24,6 +23,7 @@
 #include "shared/dds/dds_profile.hpp"
 #include "shared/dds/message_conversions.hpp"
 #include "shared/dds/participant.hpp"
+#include "tests/support/console_process.hpp"
 #include "tests/support/console_websocket.hpp"
 
 namespace {
@@ -172,18 +172,6 @@ int runDdsReader(double seconds) {
   return 0;
 }
 
-unsigned short waitForUrl(const fs::path& log, rivermap::ChildProcess& console) {
-  const std::regex url(R"(listening on http://127\.0\.0\.1:(\d+)/)");
-  for (const double until_s = rivermap::steadySeconds() + 20.0; rivermap::steadySeconds() < until_s && console.running();) {
-    std::ifstream in(log);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::smatch match;
-    if (std::regex_search(text, match, url)) return static_cast<unsigned short>(std::stoi(match[1]));
-    std::this_thread::sleep_for(50ms);
-  }
-  return 0;
-}
-
 std::string readAll(const fs::path& path) {
   std::ifstream in(path);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -216,7 +204,7 @@ int main(int argc, char** argv) {
   const std::vector<std::pair<std::string, std::string>> env{{"RIVERMAP_DDS_TAG", tag}};
   rivermap::ChildProcess console({(bin / "rivermap-console").string(), "--dds-profile", kProfile, "--port", "0"}, env,
                                  (work / "console.log").string());
-  const unsigned short port = waitForUrl(work / "console.log", console);
+  const unsigned short port = rivermap::test::waitForConsolePort(work / "console.log", console);
   if (port == 0) {
     std::fprintf(stderr, "bench_console: rivermap-console did not start: %s\n", readAll(work / "console.log").c_str());
     return 1;

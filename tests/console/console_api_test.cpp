@@ -12,7 +12,6 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <thread>
 
 #include "rivermap/relocalization.h"
@@ -22,6 +21,7 @@
 #include "shared/dds/dds_profile.hpp"
 #include "shared/dds/message_conversions.hpp"
 #include "shared/dds/participant.hpp"
+#include "tests/support/console_process.hpp"
 #include "tests/support/console_websocket.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -87,16 +87,7 @@ class ConsoleApiTest : public test::TempDirTest {
     argv.insert(argv.end(), extra.begin(), extra.end());
     console_ = std::make_unique<ChildProcess>(argv, std::vector<std::pair<std::string, std::string>>{{"RIVERMAP_DDS_TAG", tag_}},
                                               path("console.log").string());
-    const std::regex url(R"(listening on http://127\.0\.0\.1:(\d+)/)");
-    for (const auto until = std::chrono::steady_clock::now() + 20s; std::chrono::steady_clock::now() < until;) {
-      std::ifstream in(path("console.log"));
-      const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      std::smatch match;
-      if (std::regex_search(log, match, url)) return static_cast<unsigned short>(std::stoi(match[1]));
-      if (!console_->running()) break;
-      std::this_thread::sleep_for(50ms);
-    }
-    return 0;
+    return test::waitForConsolePort(path("console.log"), *console_);
   }
 
   std::string consoleLog() const {
@@ -226,7 +217,7 @@ TEST_F(ConsoleApiTest, FleetServerBoatsAndTilesFromTheTopics) {
   FakeFleet fleet;
   const json fleet_json = waitFor(port, "/api/fleet", [&](const json& j) {
     fleet.publishBoat("boat-7", 12.0, -3.0);
-    return j["boats"].size() == 1 && j["boats"][0].contains("mode");
+    return j["boats"].size() == 1 && j["boats"][0].contains("mode") && j["boats"][0]["pose"].is_object();  // both topics in
   });
   const json& boat = fleet_json["boats"][0];
   EXPECT_EQ(boat["boat_id"], "boat-7");

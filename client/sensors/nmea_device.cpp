@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 #include <thread>
 
 #include "client/sensors/serial_port.hpp"
@@ -70,22 +71,11 @@ void NmeaDeviceReader::tryOpen() {
 void NmeaDeviceReader::lose(const std::string& why) {
   ::close(fd_);
   fd_ = -1;
-  partial_line_.clear();  // a line cut by the loss would only count as malformed
+  // A line cut by the loss stays in the parser: the next '$' starts a new sentence and the cut one is counted.
   ++link_.losses;
   link_.last_error = why;
   const double delay_s = reconnector_.failed();
   if (on_event_) on_event_("NMEA " + settings_.device.string() + ": lost (" + why + "), retry in " + seconds(delay_s));
-}
-
-void NmeaDeviceReader::consume(const char* data, std::size_t size, std::vector<nmea::GnssFix>& completed) {
-  for (std::size_t i = 0; i < size; ++i) {
-    if (data[i] != '\n') {
-      if (partial_line_.size() <= nmea::NmeaParser::kMaxLineLength) partial_line_ += data[i];
-      continue;
-    }
-    parser_.feed(partial_line_, completed);
-    partial_line_.clear();
-  }
 }
 
 void NmeaDeviceReader::poll(double timeout_s, std::vector<nmea::GnssFix>& completed) {
@@ -109,11 +99,10 @@ void NmeaDeviceReader::poll(double timeout_s, std::vector<nmea::GnssFix>& comple
     const ssize_t n = ::read(fd_, buffer, sizeof(buffer));
     if (n > 0) {
       silent_s_ = 0.0;
-      consume(buffer, static_cast<std::size_t>(n), completed);
+      // Raw receiver bytes: UBX / RTCM 3 frames between the sentences are skipped by their length.
+      parser_.feedBytes(std::string_view(buffer, static_cast<std::size_t>(n)), completed);
     } else if (n == 0 && is_regular_) {
-      if (!partial_line_.empty()) parser_.feed(partial_line_, completed);
-      partial_line_.clear();
-      parser_.finish(completed);
+      parser_.finish(completed);  // also the last line, if no line end ended it
       finished_ = true;
     } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
       lose(n == 0 ? "hung up" : std::strerror(errno));  // unplugged USB: EIO; closed pty or FIFO writer: 0

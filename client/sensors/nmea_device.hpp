@@ -41,7 +41,6 @@ class NmeaDeviceReader {
  private:
   void tryOpen();
   void lose(const std::string& why);
-  void consume(const char* data, std::size_t size, std::vector<nmea::GnssFix>& completed);
 
   NmeaDeviceSettings settings_;
   LinkEventHandler on_event_;
@@ -50,7 +49,6 @@ class NmeaDeviceReader {
   LinkStats link_;
   int fd_ = -1;
   bool is_tty_ = false, is_regular_ = false, finished_ = false;
-  std::string partial_line_;
   double silent_s_ = 0.0;
 };
 

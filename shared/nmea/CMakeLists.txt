@@ -1,4 +1,5 @@
-# NMEA 0183: checksums and framing, sentence decoding, epoch-grouping log reader, sentence writer.
+# NMEA 0183: checksums and framing, sentence decoding, receiver byte streams (binary frames skipped),
+# epoch-grouping log reader, sentence writer.
 rivermap_library(nmea
-  SOURCES gnss_fix.cpp nmea_sentence.cpp nmea_decode.cpp nmea_log.cpp nmea_writer.cpp
+  SOURCES gnss_fix.cpp nmea_sentence.cpp nmea_decode.cpp receiver_stream_splitter.cpp nmea_log.cpp nmea_writer.cpp
   PUBLIC_DEPS rivermap::core rivermap::io)

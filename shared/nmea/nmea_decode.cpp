@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "shared/core/input_error.hpp"
 #include "shared/io/text_fields.hpp"
@@ -151,6 +152,14 @@ std::int64_t unixDay(int year, int month, int day) {
   const std::int64_t day_of_year = (153 * ((month + 9) % 12) + 2) / 5 + day - 1;
   const std::int64_t day_of_era = year_of_era * 365 + year_of_era / 4 - year_of_era / 100 + day_of_year;
   return era * 146097 + day_of_era - 719468;  // 719468: days from 0000-03-01 to 1970-01-01
+}
+
+size_t wholeSentenceFieldCount(std::string_view type) {
+  static constexpr std::pair<std::string_view, size_t> kFieldCounts[] = {
+      {"GGA", 14}, {"GNS", 12}, {"RMC", 11}, {"GST", 8}, {"HDT", 2}, {"ZDA", 6}};
+  for (const auto& [known_type, count] : kFieldCounts)
+    if (type == known_type) return count;
+  return 0;
 }
 
 GgaData decodeGga(const Fields& f) {

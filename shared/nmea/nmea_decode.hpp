@@ -62,6 +62,11 @@ GstData decodeGst(const Fields& fields);
 HdtData decodeHdt(const Fields& fields);
 ZdaData decodeZda(const Fields& fields);
 
+/// How many fields (after the address) a whole sentence of `type` has at least: GGA 14, GNS 12, RMC 11 (NMEA 2.0;
+/// later versions add the mode letter and the navigational status), GST 8, HDT 2, ZDA 6; 0 for other types.
+/// A sentence without a checksum that has fewer was cut short: there is no other way to tell.
+size_t wholeSentenceFieldCount(std::string_view type);
+
 /// GGA quality 0..8; nullopt for any other value.
 std::optional<SolutionKind> kindFromGgaQuality(int quality);
 /// FAA mode letter of RMC/GNS (NMEA 2.3+): N A D P R F E M S; nullopt for any other letter.

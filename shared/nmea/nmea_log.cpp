@@ -13,6 +13,7 @@ namespace {
 constexpr double kSecondsPerDay = 86400.0;
 // Times of day in one epoch come from the same receiver clock; only the number of decimals may differ.
 constexpr double kSameTimeTolerance_s = 1e-6;
+constexpr size_t kReadChunkBytes = 1 << 16;
 
 enum PositionRank { kFromRmc = 1, kFromGns = 2, kFromGga = 3 };
 
@@ -40,24 +41,55 @@ void takeSolution(GnssFix& fix, const Data& data, std::string_view talker) {
 
 }  // namespace
 
-void NmeaParser::feed(std::string_view line, std::vector<GnssFix>& completed) {
+void NmeaParser::feed(std::string_view line, std::vector<GnssFix>& completed) { feedLine(line, true, completed); }
+
+void NmeaParser::feedBytes(std::string_view bytes, std::vector<GnssFix>& completed) {
+  splitter_.push(bytes, split_lines_);
+  feedSplitLines(completed);
+}
+
+void NmeaParser::feedSplitLines(std::vector<GnssFix>& completed) {
+  for (const auto& line : split_lines_) feedLine(line, true, completed);
+  split_lines_.clear();
+  stats_.binary_frames = splitter_.binaryFrames();
+  stats_.binary_bytes = splitter_.binaryBytes();
+}
+
+void NmeaParser::feedLine(std::string_view line, bool line_ended, std::vector<GnssFix>& completed) {
   ++stats_.lines;
-  if (line.size() > kMaxLineLength) return skip(stats_.malformed, "line of " + std::to_string(line.size()) +
-                                                                       " characters is too long for NMEA");
+  if (line.size() > kMaxLineLength)
+    return skip(stats_.malformed, "longer than " + std::to_string(kMaxLineLength) + " characters: not NMEA");
   line = trimLineEnd(line);
   if (line.empty() || line.front() == '#') return;
-  if (line.front() != '$' && line.front() != '!') return skip(stats_.malformed, "not an NMEA sentence");
-  if (!hasValidChecksum(line)) return skip(stats_.bad_checksum, "missing or wrong checksum");
-  const auto sentence = splitSentence(line);
+  const LineSentences on_line = sentencesOnLine(line);
+  if (on_line.sentences.empty()) return skip(stats_.malformed, "not an NMEA sentence");
+  stats_.noise_bytes += on_line.noise.size();
+  for (size_t i = 0; i < on_line.sentences.size(); ++i) {
+    const bool last = i + 1 == on_line.sentences.size();
+    feedSentence(on_line.sentences[i], line_ended && last, completed);
+  }
+}
+
+void NmeaParser::feedSentence(std::string_view text, bool line_ended, std::vector<GnssFix>& completed) {
+  if (!isPrintableAscii(text)) return skip(stats_.malformed, "a byte that is not printable ASCII");
+  const ChecksumState checksum = checksumState(text);
+  if (checksum == ChecksumState::kWrong) return skip(stats_.bad_checksum, "wrong checksum");
+  const bool unchecked = checksum == ChecksumState::kAbsent;
+  if (unchecked && !line_ended) return skip(stats_.cut_short, "no checksum and no line end: cut short");
+  const auto sentence = splitSentence(text);
   if (!sentence) return skip(stats_.malformed, "no valid address");
+  if (const size_t whole = wholeSentenceFieldCount(sentence->type); unchecked && sentence->fields.size() < whole)
+    return skip(stats_.cut_short, std::string(sentence->type) + ": no checksum and " +
+                                      std::to_string(sentence->fields.size()) + " of " + std::to_string(whole) +
+                                      " fields: cut short");
   try {
-    use(*sentence, completed);
+    if (use(*sentence, completed) && unchecked) ++stats_.without_checksum;
   } catch (const InputError& error) {
     skip(stats_.malformed, error.what());
   }
 }
 
-void NmeaParser::use(const Sentence& s, std::vector<GnssFix>& completed) {
+bool NmeaParser::use(const Sentence& s, std::vector<GnssFix>& completed) {
   // Each sentence is decoded completely before it may complete an epoch, so a bad one changes nothing.
   if (s.type == "GGA") {
     const GgaData data = decodeGga(s.fields);
@@ -96,9 +128,10 @@ void NmeaParser::use(const Sentence& s, std::vector<GnssFix>& completed) {
     if (data.unix_day) epoch.unix_day = data.unix_day;
   } else {
     ++stats_.unsupported;  // expected in any log, so not a problem worth listing
-    return;
+    return false;
   }
   ++stats_.sentences_used;
+  return true;
 }
 
 NmeaParser::Epoch& NmeaParser::epochAt(double time_of_day_s, std::vector<GnssFix>& completed) {
@@ -116,6 +149,9 @@ NmeaParser::Epoch& NmeaParser::currentEpoch() {
 }
 
 void NmeaParser::finish(std::vector<GnssFix>& completed) {
+  const std::optional<std::string> unended = splitter_.finish(split_lines_);
+  feedSplitLines(completed);
+  if (unended) feedLine(*unended, false, completed);
   if (epoch_) complete(completed);
 }
 
@@ -149,8 +185,11 @@ std::vector<GnssFix> readNmeaLog(const std::filesystem::path& path, NmeaParser& 
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open for reading");
   std::vector<GnssFix> fixes;
-  std::string line;
-  while (std::getline(in, line)) parser.feed(line, fixes);
+  std::string chunk(kReadChunkBytes, '\0');
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    parser.feedBytes(std::string_view(chunk.data(), static_cast<size_t>(in.gcount())), fixes);
+  }
   if (in.bad()) throw InputError(path.string() + ": read error");
   parser.finish(fixes);
   return fixes;

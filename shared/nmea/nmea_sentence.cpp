@@ -35,15 +35,38 @@ std::string_view trimLineEnd(std::string_view line) {
   return line;
 }
 
-bool hasValidChecksum(std::string_view sentence) {
+ChecksumState checksumState(std::string_view sentence) {
   sentence = trimLineEnd(sentence);
-  if (sentence.size() < 4 || (sentence.front() != '$' && sentence.front() != '!')) return false;
+  if (sentence.find('*') == std::string_view::npos) return ChecksumState::kAbsent;
+  if (sentence.size() < 4 || (sentence.front() != '$' && sentence.front() != '!')) return ChecksumState::kWrong;
   const size_t star = sentence.size() - 3;
-  if (sentence[star] != '*') return false;
+  if (sentence[star] != '*') return ChecksumState::kWrong;
   const int high = hexValue(sentence[star + 1]);
   const int low = hexValue(sentence[star + 2]);
-  if (high < 0 || low < 0) return false;
-  return xorOf(sentence.substr(1, star - 1)) == high * 16 + low;
+  if (high < 0 || low < 0) return ChecksumState::kWrong;
+  return xorOf(sentence.substr(1, star - 1)) == high * 16 + low ? ChecksumState::kValid : ChecksumState::kWrong;
+}
+
+bool hasValidChecksum(std::string_view sentence) { return checksumState(sentence) == ChecksumState::kValid; }
+
+LineSentences sentencesOnLine(std::string_view line) {
+  LineSentences on_line;
+  size_t start = line.find('$');
+  if (const size_t bang = line.substr(0, start).find('!'); bang != std::string_view::npos) start = bang;
+  on_line.noise = line.substr(0, start);
+  while (start != std::string_view::npos) {
+    const size_t next = line.find('$', start + 1);
+    const std::string_view sentence = line.substr(start, next == std::string_view::npos ? next : next - start);
+    if (sentence != "$") on_line.sentences.push_back(sentence);
+    start = next;
+  }
+  return on_line;
+}
+
+bool isPrintableAscii(std::string_view text) {
+  for (const char c : text)
+    if (c < 0x20 || c > 0x7E) return false;
+  return true;
 }
 
 std::string withChecksum(std::string_view body) {

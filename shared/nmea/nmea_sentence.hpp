@@ -9,9 +9,13 @@
 
 namespace rivermap::nmea {
 
-/// True when `sentence` ("$GNGGA,...*6A"; trailing CR, LF and blanks allowed) ends in '*' and two hex digits
-/// (either case) that equal its checksum. A sentence without a checksum is not valid: without it a line cut
-/// short by a serial dropout cannot be told from a whole one.
+enum class ChecksumState { kValid, kWrong, kAbsent };
+
+/// For `sentence` ("$GNGGA,...*6A"; trailing CR, LF and blanks allowed): kAbsent when it has no '*' (NMEA makes
+/// the checksum optional, and gpsd accepts sentences without one); kValid when it ends in '*' and two hex digits
+/// (either case) that equal its checksum; kWrong for anything else after a '*'.
+ChecksumState checksumState(std::string_view sentence);
+/// checksumState() == kValid. Only a checksum tells a line cut short by a serial dropout from a whole one.
 bool hasValidChecksum(std::string_view sentence);
 
 /// "$" + body + "*XX" with the upper-case hex checksum; `body` has neither the '$' nor the '*'.
@@ -30,6 +34,18 @@ struct Sentence {
 /// Splits a sentence whose checksum has already been checked. nullopt when there is no start character or the
 /// address is neither proprietary nor two talker letters and three type letters.
 std::optional<Sentence> splitSentence(std::string_view sentence);
+
+/// The sentences on one line of a receiver's output. Each '$' begins one, also inside another (gpsd's reader
+/// restarts at a '$' too, so a sentence cut short does not spoil the next); a '!' begins one where no '$' came
+/// before it. A '$' directly followed by another begins nothing (receivers that write "$$GPGGA").
+struct LineSentences {
+  std::string_view noise;                   ///< the text before the first sentence; all of a line without any
+  std::vector<std::string_view> sentences;  ///< each from its '$' or '!' up to the next '$' or the line's end
+};
+LineSentences sentencesOnLine(std::string_view line);
+
+/// True when every character is printable ASCII (0x20..0x7E), as NMEA 0183 requires of a sentence.
+bool isPrintableAscii(std::string_view text);
 
 /// `line` without the trailing CR, LF, blanks and tabs that serial captures and editors leave.
 std::string_view trimLineEnd(std::string_view line);

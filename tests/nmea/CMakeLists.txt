@@ -1,7 +1,7 @@
 # Suites are named nmea_* so that `ctest -R nmea` selects them (CTest matches case-sensitively).
 rivermap_gtest(test_nmea
   SOURCES nmea_sentence_test.cpp nmea_decode_test.cpp nmea_log_test.cpp nmea_writer_test.cpp
-          nmea_real_logs_test.cpp
+          nmea_real_logs_test.cpp nmea_receiver_quirks_test.cpp receiver_stream_splitter_test.cpp
   DEPS rivermap::nmea nlohmann_json::nlohmann_json)
 
 # The command line: a real log decodes (header and summary), a missing file fails with a message naming it.

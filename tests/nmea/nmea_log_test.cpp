@@ -146,14 +146,18 @@ TEST(nmea_log, UnsupportedSentencesAreCountedAndSkipped) {
 
 constexpr const char* kGood = "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47";
 
-TEST(nmea_corrupt, BadMissingAndTruncatedChecksums) {
+TEST(nmea_corrupt, WrongChecksumsAreRefusedMissingOnesOnlyWhenCutShort) {
   const std::string good = kGood;
   const auto parsed = parse({"$GPGGA,123519,4807.039,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47",  // one digit
-                             good.substr(0, good.size() - 3),                                          // no '*XX'
-                             good.substr(0, 30),                                                       // cut short
-                             good + good});                                                            // no newline
-  EXPECT_TRUE(parsed.fixes.empty());
-  EXPECT_EQ(parsed.stats.bad_checksum, 4u);
+                             good.substr(0, good.size() - 3),  // no '*XX', but whole: used, as by gpsd
+                             good.substr(0, 30),               // no checksum, 4 of 14 fields: cut short
+                             good + good});                    // two whole sentences without a line end between
+  ASSERT_EQ(parsed.fixes.size(), 1u);
+  EXPECT_NEAR(parsed.fixes[0].latitude_deg, 48.1173, 1e-12);
+  EXPECT_EQ(parsed.stats.bad_checksum, 1u);
+  EXPECT_EQ(parsed.stats.cut_short, 1u);
+  EXPECT_EQ(parsed.stats.sentences_used, 3u);
+  EXPECT_EQ(parsed.stats.without_checksum, 1u);
 }
 
 TEST(nmea_corrupt, UnreadableFieldsAreMalformed) {
@@ -186,7 +190,11 @@ TEST(nmea_corrupt, GarbageBytesAndVeryLongLines) {
   ASSERT_EQ(parsed.fixes.size(), 1u);  // the good line after the junk still counts
   EXPECT_EQ(parsed.stats.lines, 7u);
   EXPECT_EQ(parsed.stats.sentences_used, 1u);
-  EXPECT_EQ(parsed.stats.malformed + parsed.stats.bad_checksum, 5u);
+  // Bytes 0..255: 33 bytes of noise, "!\"#" cut short by the '$' after it, then a sentence with unprintable
+  // bytes. \xff\xfe$GPGGA: 2 bytes of noise, then a GGA without checksum or fields (cut short).
+  EXPECT_EQ(parsed.stats.malformed + parsed.stats.bad_checksum + parsed.stats.cut_short, 6u);
+  EXPECT_EQ(parsed.stats.cut_short, 2u);
+  EXPECT_EQ(parsed.stats.noise_bytes, 33u + 2u);
 }
 
 TEST(nmea_corrupt, RandomMutationsOfARealLogNeverThrow) {

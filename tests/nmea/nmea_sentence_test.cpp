@@ -34,6 +34,46 @@ TEST(nmea_sentence, RejectsWrongMissingOrMalformedChecksums) {
   EXPECT_FALSE(hasValidChecksum("$*00x"));
 }
 
+TEST(nmea_sentence, ChecksumStateTellsAbsentFromWrong) {
+  EXPECT_EQ(checksumState("$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n"),
+            ChecksumState::kValid);
+  EXPECT_EQ(checksumState("$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,\r\n"),
+            ChecksumState::kAbsent);
+  EXPECT_EQ(checksumState("$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*4"), ChecksumState::kWrong);
+  EXPECT_EQ(checksumState("$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*48"), ChecksumState::kWrong);
+  EXPECT_EQ(checksumState("$GPGGA,123519*,4807.038"), ChecksumState::kWrong);  // a '*' that ends nothing
+  EXPECT_EQ(checksumState(""), ChecksumState::kAbsent);
+}
+
+TEST(nmea_sentence, SentencesOnALineStartAtEachDollar) {
+  const LineSentences doubled = sentencesOnLine("$$GPHDT,274.07,T*03");
+  ASSERT_EQ(doubled.sentences.size(), 1u);
+  EXPECT_EQ(doubled.sentences[0], "$GPHDT,274.07,T*03");
+  EXPECT_TRUE(doubled.noise.empty());
+
+  const LineSentences cut = sentencesOnLine("\xff\x01$GPGGA,1235$$GPHDT,274.07,T*03");
+  EXPECT_EQ(cut.noise, "\xff\x01");
+  ASSERT_EQ(cut.sentences.size(), 2u);
+  EXPECT_EQ(cut.sentences[0], "$GPGGA,1235");
+  EXPECT_EQ(cut.sentences[1], "$GPHDT,274.07,T*03");
+
+  const LineSentences ais = sentencesOnLine("!AIVDM,1,1,,B,13aDp<PP000IwSlN?Wm@0?wN2<1T,0*29");
+  ASSERT_EQ(ais.sentences.size(), 1u);
+  EXPECT_EQ(ais.sentences[0].front(), '!');
+
+  const LineSentences none = sentencesOnLine("no sentence here");
+  EXPECT_TRUE(none.sentences.empty());
+  EXPECT_EQ(none.noise, "no sentence here");
+  EXPECT_TRUE(sentencesOnLine("$$").sentences.empty());
+}
+
+TEST(nmea_sentence, PrintableAsciiOnly) {
+  EXPECT_TRUE(isPrintableAscii("$GPHDT,274.07,T*03"));
+  EXPECT_FALSE(isPrintableAscii("$GPHDT,274.07,\x01T"));
+  EXPECT_FALSE(isPrintableAscii("$GPHDT,274.07,\tT"));
+  EXPECT_FALSE(isPrintableAscii("$GPHDT,\xb5\x62"));
+}
+
 TEST(nmea_sentence, WithChecksumAppendsTheXorInUpperCaseHex) {
   EXPECT_EQ(withChecksum("GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
             "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47");

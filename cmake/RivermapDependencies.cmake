@@ -12,7 +12,16 @@ pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)  # Velodyne captures (p
 pkg_check_modules(GPS REQUIRED IMPORTED_TARGET libgps)    # live GNSS through gpsd's own client library
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)  # sd_notify: readiness and the watchdog under systemd
 find_package(yaml-cpp 0.7 REQUIRED)                       # Velodyne calibrations in the ROS velodyne_pointcloud YAML
-find_package(OpenSSL 3.0 REQUIRED COMPONENTS Crypto)      # SHA-256 of map tiles (libcrypto only: OpenSSL::Crypto)
+find_package(OpenSSL 3.0 REQUIRED COMPONENTS Crypto)      # SHA-256 of map tiles, certificate checks (libcrypto only)
+
+# Cyclone's DDS Security plugins: Debian keeps them out of the linker path (libddsc0debian/), so participants
+# name them by full path (shared/dds/security_identity.cpp).
+find_path(RIVERMAP_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/x86_64-linux-gnu/libddsc0debian
+  NO_DEFAULT_PATH DOC "folder of Cyclone DDS's security plugins (libdds_security_auth.so ...)")
+if(NOT RIVERMAP_DDS_SECURITY_PLUGIN_DIR)
+  message(FATAL_ERROR "Cyclone DDS's security plugins (libdds_security_auth.so) not found: install libddsc0debian")
+endif()
 
 # PCL: only the components we use. Its config is slow and drags VTK flags; keep it to these.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io registration search kdtree)  # registration: baselines in benchmarks

@@ -11,15 +11,16 @@ namespace rivermap::link {
 
 ShoreLink::ShoreLink(const ShoreLinkConfig& config)
     : config_(config),
-      participant_(config.domain_id, config.dds_profile_xml),
-      upload_writer_(participant_.createWriter(dds::Topic::kScanUpload)),
-      correction_reader_(participant_.createReader(dds::Topic::kCorrection)),
-      request_writer_(participant_.createWriter(dds::Topic::kTileRequest)),
-      chunk_reader_(participant_.createReader(dds::Topic::kTileChunk)),
-      catalog_reader_(participant_.createReader(dds::Topic::kTileCatalog)),
-      server_status_reader_(participant_.createReader(dds::Topic::kServerStatus)),
-      boat_status_writer_(participant_.createWriter(dds::Topic::kBoatStatus)),
-      boat_pose_writer_(participant_.createWriter(dds::Topic::kBoatPose)) {}
+      own_partition_(dds::boatPartition(config.boat_id)),
+      participant_(config.domain_id, config.dds_profile_xml, config.security_folder),
+      upload_writer_(participant_.createWriter(dds::Topic::kScanUpload, own_partition_)),
+      correction_reader_(participant_.createReader(dds::Topic::kCorrection, own_partition_)),
+      request_writer_(participant_.createWriter(dds::Topic::kTileRequest, own_partition_)),
+      chunk_reader_(participant_.createReader(dds::Topic::kTileChunk, own_partition_)),
+      catalog_reader_(participant_.createReader(dds::Topic::kTileCatalog, dds::kFleetPartition)),
+      server_status_reader_(participant_.createReader(dds::Topic::kServerStatus, dds::kFleetPartition)),
+      boat_status_writer_(participant_.createWriter(dds::Topic::kBoatStatus, own_partition_)),
+      boat_pose_writer_(participant_.createWriter(dds::Topic::kBoatPose, own_partition_)) {}
 
 ShoreLink::~ShoreLink() = default;
 

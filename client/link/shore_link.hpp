@@ -4,6 +4,7 @@
 // Nothing here blocks on the server: a server that is gone simply answers nothing until it is back
 // (DDS rediscovers it), and the boat keeps sailing on its odometry meanwhile.
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
@@ -23,6 +24,7 @@ struct ShoreLinkConfig {
   std::string boat_id = "boat-1";
   dds_domainid_t domain_id = 0;
   std::string dds_profile_xml;  ///< expanded Cyclone configuration; empty: defaults
+  std::filesystem::path security_folder;  ///< DDS Security identity (rivermap-pki enrol); empty: plain
 };
 
 struct ReceivedCorrection {
@@ -78,6 +80,7 @@ class ShoreLink {
 
  private:
   ShoreLinkConfig config_;
+  std::string own_partition_;  ///< "boat/<id>": all this boat publishes and the answers it reads
   dds::Participant participant_;
   dds_entity_t upload_writer_, correction_reader_, request_writer_, chunk_reader_, catalog_reader_,
       server_status_reader_, boat_status_writer_, boat_pose_writer_;

@@ -110,6 +110,8 @@ json serverJson(const FleetView& view, const ClockMap& clock) {
     out["requests_answered"] = s.requests_answered;
     out["requests_rejected"] = s.requests_rejected;
     out["requests_busy"] = s.requests_busy;
+    out["samples_wrong_partition"] = s.samples_wrong_partition;
+    out["uploads_throttled"] = s.uploads_throttled;
     out["latency_p50_ms"] = number(s.latency_p50_ms);
     out["latency_p99_ms"] = number(s.latency_p99_ms);
     out["boats_seen"] = s.boats_seen;

@@ -31,13 +31,15 @@ std::size_t takeAll(dds_entity_t reader, Accept&& accept) {
 
 }  // namespace
 
-ConsoleReader::ConsoleReader(dds_domainid_t domain, const std::string& profile_xml) : participant_(domain, profile_xml) {
-  status_ = participant_.createReader(dds::Topic::kBoatStatus);
-  pose_ = participant_.createReader(dds::Topic::kBoatPose);
-  fleet_ = participant_.createReader(dds::Topic::kFleetStatus);
-  server_ = participant_.createReader(dds::Topic::kServerStatus);
-  correction_ = participant_.createReader(dds::Topic::kCorrection);
-  catalog_ = participant_.createReader(dds::Topic::kTileCatalog);
+ConsoleReader::ConsoleReader(dds_domainid_t domain, const std::string& profile_xml,
+                             const std::filesystem::path& security_folder)
+    : participant_(domain, profile_xml, security_folder) {
+  status_ = participant_.createReader(dds::Topic::kBoatStatus, dds::kEveryBoatPartition);
+  pose_ = participant_.createReader(dds::Topic::kBoatPose, dds::kEveryBoatPartition);
+  fleet_ = participant_.createReader(dds::Topic::kFleetStatus, dds::kFleetPartition);
+  server_ = participant_.createReader(dds::Topic::kServerStatus, dds::kFleetPartition);
+  correction_ = participant_.createReader(dds::Topic::kCorrection, dds::kEveryBoatPartition);
+  catalog_ = participant_.createReader(dds::Topic::kTileCatalog, dds::kFleetPartition);
   waitset_ = dds_create_waitset(participant_.handle());
   if (waitset_ < 0) throw std::runtime_error("console: cannot create a DDS waitset: " + dds::ddsError(waitset_));
   for (dds_entity_t reader : {status_, pose_, fleet_, server_, correction_, catalog_}) {

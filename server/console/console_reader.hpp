@@ -3,6 +3,7 @@
 // view, corrections and tile catalog. It creates no writer, so nothing the console does can move a boat.
 #include <dds/dds.h>
 
+#include <filesystem>
 #include <string>
 
 #include "shared/dds/participant.hpp"
@@ -13,8 +14,11 @@ class FleetView;
 
 class ConsoleReader {
  public:
-  /// Throws std::runtime_error with Cyclone's reason when the participant cannot be made.
-  ConsoleReader(dds_domainid_t domain, const std::string& profile_xml);
+  /// `security_folder`: the console's DDS Security identity (rivermap-pki enrol console); empty: plain.
+  /// Throws InputError for a bad identity, std::runtime_error with Cyclone's reason when the participant
+  /// cannot be made.
+  ConsoleReader(dds_domainid_t domain, const std::string& profile_xml,
+                const std::filesystem::path& security_folder = {});
   ~ConsoleReader();
   ConsoleReader(const ConsoleReader&) = delete;
   ConsoleReader& operator=(const ConsoleReader&) = delete;

@@ -23,7 +23,7 @@ ConsoleService::ConsoleService(ConsoleSettings settings)
     : settings_(std::move(settings)),
       view_(settings_.trail_s),
       alerts_(settings_.alerts, steadySeconds()),
-      reader_(settings_.domain, settings_.profile_xml) {
+      reader_(settings_.domain, settings_.profile_xml, settings_.security_folder) {
   if (!settings_.map_folder.empty()) manifest_ = map::readMapFolder(settings_.map_folder);
   http_ = std::make_unique<HttpServer>(settings_.http, [this](const std::string& path) { return answer(path); });
 }

@@ -28,6 +28,7 @@ struct ConsoleSettings {
   std::filesystem::path map_folder;  ///< empty: tiles are listed from the catalog but not drawn
   dds_domainid_t domain = 0;
   std::string profile_xml;
+  std::filesystem::path security_folder;  ///< the console's DDS Security identity; empty: plain
   double push_interval_s = 0.05;
   double trail_s = 300.0;
 };

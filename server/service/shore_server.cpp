@@ -43,14 +43,16 @@ ShoreServer::ShoreServer(ShoreServerConfig config)
     : config_(std::move(config)),
       store_(config_.map_folder, config_.tiles),
       source_(store_),
-      participant_(config_.domain_id, config_.dds_profile_xml) {
-  upload_reader_ = participant_.createReader(dds::Topic::kScanUpload);
-  tile_request_reader_ = participant_.createReader(dds::Topic::kTileRequest);
-  correction_writer_ = participant_.createWriter(dds::Topic::kCorrection);
-  catalog_writer_ = participant_.createWriter(dds::Topic::kTileCatalog);
-  chunk_writer_ = participant_.createWriter(dds::Topic::kTileChunk);
-  server_status_writer_ = participant_.createWriter(dds::Topic::kServerStatus);
-  fleet_writer_ = participant_.createWriter(dds::Topic::kFleetStatus);
+      participant_(config_.domain_id, config_.dds_profile_xml, config_.security_folder),
+      upload_reader_(participant_.createReader(dds::Topic::kScanUpload, dds::kEveryBoatPartition)),
+      tile_request_reader_(participant_.createReader(dds::Topic::kTileRequest, dds::kEveryBoatPartition)),
+      boat_writers_(participant_),
+      upload_senders_(upload_reader_),
+      tile_request_senders_(tile_request_reader_),
+      throttle_(config_.throttle) {
+  catalog_writer_ = participant_.createWriter(dds::Topic::kTileCatalog, dds::kFleetPartition);
+  server_status_writer_ = participant_.createWriter(dds::Topic::kServerStatus, dds::kFleetPartition);
+  fleet_writer_ = participant_.createWriter(dds::Topic::kFleetStatus, dds::kFleetPartition);
 
   waitset_ = dds_create_waitset(participant_.handle());
   dds_waitset_attach(waitset_, dds_create_readcondition(upload_reader_, DDS_ANY_STATE), 0);
@@ -99,6 +101,34 @@ void ShoreServer::publishCatalog() {
   if (rc != DDS_RETCODE_OK) std::fprintf(stderr, "rivermap-server: catalog not published: %s\n", dds::ddsError(rc).c_str());
 }
 
+bool ShoreServer::fromItsOwnPartition(SenderPartitions& senders, const dds_sample_info_t& info, const std::string& claimed,
+                                      const char* what) {
+  const std::string& partition = senders.partitionOf(info);
+  if (!claimed.empty() && dds::boatOfPartition(partition) == claimed) return true;
+  std::uint64_t dropped = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    dropped = ++counters_.wrong_partition;
+  }
+  if (dropped <= 10 || dropped % 1000 == 0)  // a flood of them must not flood the log
+    std::fprintf(stderr, "rivermap-server: %s for boat '%s' dropped: it came from partition '%s' (%llu dropped)\n",
+                 what, claimed.c_str(), partition.c_str(), static_cast<unsigned long long>(dropped));
+  return false;
+}
+
+void ShoreServer::tellThrottled(const rivermap_msg_ScanUpload& upload, const std::string& boat, double now_s) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    counters_.throttled = throttle_.refused();
+  }
+  const std::uint64_t refused = throttle_.refusedSinceLastNotice(boat, now_s, 1.0);
+  if (refused == 0) return;  // told less than a second ago
+  char reason[128];
+  std::snprintf(reason, sizeof(reason), "throttled: over %.2f uploads/s (%llu refused since the last notice)",
+                throttle_.config().max_rate_hz, static_cast<unsigned long long>(refused));
+  reject(upload.boat_id, upload.request_id, upload.scan_stamp, rivermap_msg_CORRECTION_REJECTED, reason);
+}
+
 void ShoreServer::reject(const char* boat_id, std::uint32_t request_id, const rivermap_msg_Stamp& stamp, int status,
                          const std::string& reason) {
   rivermap_msg_Correction correction{};
@@ -109,7 +139,7 @@ void ShoreServer::reject(const char* boat_id, std::uint32_t request_id, const ri
   correction.scan_stamp = stamp;
   correction.pose.pose.orientation_xyzw[3] = 1.0;
   correction.map_version = static_cast<std::uint32_t>(store_.manifest().map_version);
-  dds_write(correction_writer_, &correction);
+  dds_write(boat_writers_.writerFor(dds::Topic::kCorrection, correction.boat_id), &correction);
   std::lock_guard<std::mutex> lock(mutex_);
   ++counters_.rejected;
   if (status == rivermap_msg_CORRECTION_BUSY) ++counters_.busy;
@@ -129,6 +159,7 @@ void ShoreServer::takeUploads(double now_s) {
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const auto& upload = *static_cast<const rivermap_msg_ScanUpload*>(samples[i]);
+      if (!fromItsOwnPartition(upload_senders_, infos[i], dds::fromBounded(upload.boat_id), "upload")) continue;
       const std::string problem = dds::validateUpload(upload);
       if (!problem.empty()) {
         reject(upload.boat_id, upload.request_id, upload.scan_stamp, rivermap_msg_CORRECTION_REJECTED,
@@ -139,6 +170,10 @@ void ShoreServer::takeUploads(double now_s) {
       if (!config_.boats.empty() && config_.boats.count(boat) == 0) {
         reject(upload.boat_id, upload.request_id, upload.scan_stamp, rivermap_msg_CORRECTION_REJECTED,
                "unknown boat '" + boat + "' (not in the server's fleet list)");
+        continue;
+      }
+      if (!throttle_.admit(boat, now_s)) {
+        tellThrottled(upload, boat, now_s);
         continue;
       }
       Job job;
@@ -186,7 +221,7 @@ void ShoreServer::relocalize(Job& job, std::size_t worker) {
   correction.map_version = static_cast<std::uint32_t>(store_.manifest().map_version);
   const double done_s = steadySeconds();
   correction.processing_ms = 1e3 * (done_s - job.arrival_s);
-  dds_write(correction_writer_, &correction);
+  dds_write(boat_writers_.writerFor(dds::Topic::kCorrection, job.boat_id), &correction);
   latency_.add(done_s, correction.processing_ms);
 
   std::lock_guard<std::mutex> lock(mutex_);
@@ -207,70 +242,76 @@ void ShoreServer::relocalize(Job& job, std::size_t worker) {
 void ShoreServer::takeTileRequests() {
   void* samples[kMaxTakes] = {nullptr};
   dds_sample_info_t infos[kMaxTakes];
-  const auto& manifest = store_.manifest();
-  std::vector<std::uint8_t> chunk;
   for (;;) {
     const int n = dds_take(tile_request_reader_, samples, infos, kMaxTakes, kMaxTakes);
     if (n <= 0) return;
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const auto& request = *static_cast<const rivermap_msg_TileRequest*>(samples[i]);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        ++counters_.tile_requests;
-      }
-      std::map<map::TileId, long long> held;
-      for (std::uint32_t h = 0; h < request.held._length; ++h) {
-        const auto& v = request.held._buffer[h];
-        held[{v.ix, v.iy}] = v.version;
-      }
-      const double radius = std::isfinite(request.radius_m) ? std::clamp(request.radius_m, 0.0, 5000.0) : 0.0;
-      const Eigen::Vector2d centre(request.center_m[0], request.center_m[1]);
-      const auto files = centre.allFinite() ? planTileTransfer(manifest, centre, radius, held) : std::vector<TileFileToSend>{};
-      rivermap_msg_TileChunk message{};
-      dds::copyBounded(message.boat_id, std::string(request.boat_id, strnlen(request.boat_id, sizeof(request.boat_id))));
-      message.request_id = request.request_id;
-      if (files.empty()) {  // "you are up to date"
-        dds_write(chunk_writer_, &message);
-        continue;
-      }
-      for (const auto& file : files) {
-        std::string bytes;
-        try {
-          bytes = io::readFile(config_.map_folder / file.relative_path);
-        } catch (const std::exception& error) {
-          std::fprintf(stderr, "rivermap-server: tile not sent: %s\n", error.what());
-          continue;
-        }
-        if (map::sha256Hex(bytes) != file.sha256) {
-          std::fprintf(stderr, "rivermap-server: tile not sent: %s: checksum mismatch with map.json\n",
-                       file.relative_path.c_str());
-          continue;
-        }
-        message.tile.ix = file.tile.ix;
-        message.tile.iy = file.tile.iy;
-        message.tile.version = static_cast<std::uint32_t>(file.version);
-        message.file = file.kind == TileFileKind::kPcd ? rivermap_msg_TILE_PCD : rivermap_msg_TILE_OCTOMAP;
-        message.total_bytes = static_cast<std::uint32_t>(bytes.size());
-        dds::copyBounded(message.sha256, file.sha256);
-        const std::size_t count = chunkCount(bytes.size(), rivermap_msg_kMaxChunkBytes);
-        message.chunk_count = static_cast<std::uint32_t>(count);
-        for (std::size_t c = 0; c < count; ++c) {
-          const std::size_t begin = c * rivermap_msg_kMaxChunkBytes;
-          const std::size_t length = std::min<std::size_t>(rivermap_msg_kMaxChunkBytes, bytes.size() - begin);
-          message.chunk_index = static_cast<std::uint32_t>(c);
-          message.data._buffer = reinterpret_cast<std::uint8_t*>(bytes.data() + begin);
-          message.data._length = message.data._maximum = static_cast<std::uint32_t>(length);
-          dds_write(chunk_writer_, &message);
-          std::lock_guard<std::mutex> lock(mutex_);
-          ++counters_.chunks_sent;
-        }
-        message.data._buffer = nullptr;
-        message.data._length = message.data._maximum = 0;
-      }
+      if (!fromItsOwnPartition(tile_request_senders_, infos[i], dds::fromBounded(request.boat_id), "tile request")) continue;
+      answerTileRequest(request);
     }
     dds_return_loan(tile_request_reader_, samples, n);
   }
+}
+
+void ShoreServer::answerTileRequest(const rivermap_msg_TileRequest& request) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.tile_requests;
+  }
+  std::map<map::TileId, long long> held;
+  for (std::uint32_t h = 0; h < request.held._length; ++h) {
+    const auto& v = request.held._buffer[h];
+    held[{v.ix, v.iy}] = v.version;
+  }
+  const double radius = std::isfinite(request.radius_m) ? std::clamp(request.radius_m, 0.0, 5000.0) : 0.0;
+  const Eigen::Vector2d centre(request.center_m[0], request.center_m[1]);
+  const auto files = centre.allFinite() ? planTileTransfer(store_.manifest(), centre, radius, held) : std::vector<TileFileToSend>{};
+  rivermap_msg_TileChunk message{};
+  const std::string boat = dds::fromBounded(request.boat_id);
+  dds::copyBounded(message.boat_id, boat);
+  message.request_id = request.request_id;
+  const dds_entity_t writer = boat_writers_.writerFor(dds::Topic::kTileChunk, boat);
+  if (files.empty()) {  // "you are up to date"
+    dds_write(writer, &message);
+    return;
+  }
+  for (const auto& file : files) sendTileFile(file, writer, message);
+}
+
+void ShoreServer::sendTileFile(const TileFileToSend& file, dds_entity_t writer, rivermap_msg_TileChunk& message) {
+  std::string bytes;
+  try {
+    bytes = io::readFile(config_.map_folder / file.relative_path);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "rivermap-server: tile not sent: %s\n", error.what());
+    return;
+  }
+  if (map::sha256Hex(bytes) != file.sha256) {
+    std::fprintf(stderr, "rivermap-server: tile not sent: %s: checksum mismatch with map.json\n", file.relative_path.c_str());
+    return;
+  }
+  message.tile.ix = file.tile.ix;
+  message.tile.iy = file.tile.iy;
+  message.tile.version = static_cast<std::uint32_t>(file.version);
+  message.file = file.kind == TileFileKind::kPcd ? rivermap_msg_TILE_PCD : rivermap_msg_TILE_OCTOMAP;
+  message.total_bytes = static_cast<std::uint32_t>(bytes.size());
+  dds::copyBounded(message.sha256, file.sha256);
+  const std::size_t count = chunkCount(bytes.size(), rivermap_msg_kMaxChunkBytes);
+  message.chunk_count = static_cast<std::uint32_t>(count);
+  for (std::size_t c = 0; c < count; ++c) {
+    const std::size_t begin = c * rivermap_msg_kMaxChunkBytes;
+    const std::size_t length = std::min<std::size_t>(rivermap_msg_kMaxChunkBytes, bytes.size() - begin);
+    message.chunk_index = static_cast<std::uint32_t>(c);
+    message.data._buffer = reinterpret_cast<std::uint8_t*>(bytes.data() + begin);
+    message.data._length = message.data._maximum = static_cast<std::uint32_t>(length);
+    dds_write(writer, &message);
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.chunks_sent;
+  }
+  message.data._buffer = nullptr;  // `bytes` goes now
+  message.data._length = message.data._maximum = 0;
 }
 
 void ShoreServer::publishStatus(double now_s) {
@@ -294,6 +335,8 @@ void ShoreServer::publishStatus(double now_s) {
     status.requests_rejected = counters_.rejected;
     status.requests_busy = counters_.busy;
     status.boats_seen = static_cast<std::uint32_t>(boats_.size());
+    status.samples_wrong_partition = counters_.wrong_partition;
+    status.uploads_throttled = counters_.throttled;
     for (const auto& [name, record] : boats_) fleet.push_back(record.entry);
   }
   dds_write(server_status_writer_, &status);

@@ -14,10 +14,16 @@
 
 #include "server/map_store/tile_store.hpp"
 #include "server/relocalization/relocalizer.hpp"
+#include "server/service/boat_writers.hpp"
 #include "server/service/latency_window.hpp"
+#include "server/service/sender_partition.hpp"
 #include "server/service/store_tile_source.hpp"
+#include "server/service/tile_transfer.hpp"
+#include "server/service/upload_throttle.hpp"
 #include "server/service/work_queue.hpp"
+#include "rivermap/relocalization.h"
 #include "rivermap/status.h"
+#include "rivermap/tiles.h"
 #include "shared/dds/participant.hpp"
 
 namespace rivermap::service {
@@ -27,10 +33,12 @@ struct ShoreServerConfig {
   std::string map_id = "rivermap";
   dds_domainid_t domain_id = 0;
   std::string dds_profile_xml;   ///< a Cyclone configuration (deploy/dds/*.xml, expanded); empty: defaults
+  std::filesystem::path security_folder;  ///< DDS Security identity (rivermap-pki enrol server); empty: plain
   std::string server_id = "rivermap-server";
   std::size_t workers = 2;       ///< relocalization threads (one per core)
   std::size_t queue_capacity = 32;
   std::set<std::string> boats;   ///< boats served; empty: any boat
+  UploadThrottleConfig throttle; ///< per-boat upload rate
   double status_period_s = 1.0;
   map_store::TileStoreConfig tiles;
   relocalization::RelocalizerConfig relocalizer;
@@ -38,6 +46,8 @@ struct ShoreServerConfig {
 
 struct ShoreServerCounters {
   std::uint64_t answered = 0, ok = 0, rejected = 0, busy = 0, tile_requests = 0, chunks_sent = 0;
+  std::uint64_t wrong_partition = 0;  ///< samples dropped: their boat_id is not their partition's boat
+  std::uint64_t throttled = 0;        ///< uploads dropped: over their boat's rate
 };
 
 class ShoreServer {
@@ -66,7 +76,13 @@ class ShoreServer {
   void publishStatus(double now_s);
   void takeUploads(double now_s);
   void takeTileRequests();
+  void answerTileRequest(const rivermap_msg_TileRequest& request);
+  void sendTileFile(const TileFileToSend& file, dds_entity_t writer, rivermap_msg_TileChunk& message);
   void relocalize(Job& job, std::size_t worker);
+  /// False (the sample is dropped and counted) when `claimed` is not the boat of the writer's partition.
+  bool fromItsOwnPartition(SenderPartitions& senders, const dds_sample_info_t& info, const std::string& claimed,
+                           const char* what);
+  void tellThrottled(const rivermap_msg_ScanUpload& upload, const std::string& boat, double now_s);
   void reject(const char* boat_id, std::uint32_t request_id, const rivermap_msg_Stamp& stamp, int status,
               const std::string& reason);
 
@@ -75,8 +91,10 @@ class ShoreServer {
   StoreTileSource source_;
   dds::Participant participant_;
   dds_entity_t upload_reader_ = 0, tile_request_reader_ = 0;
-  dds_entity_t correction_writer_ = 0, catalog_writer_ = 0, chunk_writer_ = 0, server_status_writer_ = 0,
-               fleet_writer_ = 0;
+  dds_entity_t catalog_writer_ = 0, server_status_writer_ = 0, fleet_writer_ = 0;
+  BoatWriters boat_writers_;  ///< corrections and tile chunks, one partition per boat
+  SenderPartitions upload_senders_, tile_request_senders_;
+  UploadThrottle throttle_;  ///< used by the DDS thread only
   dds_entity_t waitset_ = 0;
   std::vector<std::unique_ptr<relocalization::Relocalizer>> relocalizers_;  ///< one per worker
   LatencyWindow latency_;

@@ -1,24 +1,59 @@
 #include "shared/dds/participant.hpp"
 
+#include <cstdlib>
 #include <stdexcept>
+
+#include "shared/core/input_error.hpp"
+#include "shared/dds/security_identity.hpp"
 
 namespace rivermap::dds {
 
 std::string ddsError(dds_return_t code) { return dds_strretcode(code); }
 
-Participant::Participant(dds_domainid_t domain_id, const std::string& profile_xml) {
+namespace {
+
+// A profile with <Security> and no folder given: the folder the field profile names by default.
+std::filesystem::path defaultSecurityFolder() {
+  const char* folder = std::getenv("RIVERMAP_SECURITY_DIR");
+  return folder != nullptr && *folder != '\0' ? folder : kDefaultSecurityFolder;
+}
+
+dds_qos_t* participantQos(const std::string& profile_xml, std::filesystem::path security_folder) {
+  if (security_folder.empty()) {
+    if (!profileEnablesSecurity(profile_xml)) return nullptr;
+    security_folder = defaultSecurityFolder();
+  }
+  const SecurityIdentity identity = loadSecurityIdentity(security_folder);
+  dds_qos_t* qos = dds_create_qos();
+  addSecurityProperties(identity, qos);
+  return qos;
+}
+
+}  // namespace
+
+Participant::Participant(dds_domainid_t domain_id, const std::string& profile_xml,
+                         const std::filesystem::path& security_folder) {
+  dds_qos_t* qos = participantQos(profile_xml, security_folder);
+  secure_ = qos != nullptr;
   if (!profile_xml.empty()) {
     const dds_entity_t domain = dds_create_domain(domain_id, profile_xml.c_str());
     // Another participant of this process may have created the domain already: it then holds the config.
-    if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET)
+    if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) {
+      dds_delete_qos(qos);
       throw std::runtime_error("DDS domain " + std::to_string(domain_id) + ": " + ddsError(domain) +
                                " (check the DDS profile)");
+    }
     if (domain > 0) domain_ = domain;
   }
-  participant_ = dds_create_participant(domain_id, nullptr, nullptr);
+  participant_ = dds_create_participant(domain_id, qos, nullptr);
+  dds_delete_qos(qos);
   if (participant_ < 0) {
     if (domain_ > 0) dds_delete(domain_);
-    throw std::runtime_error("DDS participant on domain " + std::to_string(domain_id) + ": " + ddsError(participant_));
+    throw std::runtime_error("DDS participant on domain " + std::to_string(domain_id) + ": " + ddsError(participant_) +
+                             (secure_ ? " (DDS Security refused the identity " + security_folder.string() +
+                                            ": Cyclone's log says why; is the governance signed by this "
+                                            "permissions CA?)"
+                                      : ""));
   }
 }
 
@@ -39,21 +74,50 @@ dds_entity_t Participant::topicHandle(Topic topic) {
   return handle;
 }
 
-dds_entity_t Participant::createWriter(Topic topic) {
+dds_entity_t Participant::publisherIn(const std::string& partition) {
+  const auto found = publishers_.find(partition);
+  if (found != publishers_.end()) return found->second;
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_partition1(qos, partition.c_str());
+  const dds_entity_t publisher = dds_create_publisher(participant_, qos, nullptr);
+  dds_delete_qos(qos);
+  if (publisher < 0) throw std::runtime_error("DDS publisher in partition " + partition + ": " + ddsError(publisher));
+  publishers_.emplace(partition, publisher);
+  return publisher;
+}
+
+dds_entity_t Participant::subscriberIn(const std::string& partition) {
+  const auto found = subscribers_.find(partition);
+  if (found != subscribers_.end()) return found->second;
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_partition1(qos, partition.c_str());
+  const dds_entity_t subscriber = dds_create_subscriber(participant_, qos, nullptr);
+  dds_delete_qos(qos);
+  if (subscriber < 0)
+    throw std::runtime_error("DDS subscriber in partition " + partition + ": " + ddsError(subscriber));
+  subscribers_.emplace(partition, subscriber);
+  return subscriber;
+}
+
+dds_entity_t Participant::createWriter(Topic topic, const std::string& partition) {
   const TopicSpec& spec = topicSpec(topic);
   dds_qos_t* qos = createQos(spec);
-  const dds_entity_t writer = dds_create_writer(participant_, topicHandle(topic), qos, nullptr);
+  const dds_entity_t writer = dds_create_writer(publisherIn(partition), topicHandle(topic), qos, nullptr);
   dds_delete_qos(qos);
-  if (writer < 0) throw std::runtime_error(std::string("DDS writer of ") + spec.name + ": " + ddsError(writer));
+  if (writer < 0)
+    throw std::runtime_error(std::string("DDS writer of ") + spec.name + " in partition " + partition + ": " +
+                             ddsError(writer) + (secure_ ? " (not in this participant's permissions?)" : ""));
   return writer;
 }
 
-dds_entity_t Participant::createReader(Topic topic) {
+dds_entity_t Participant::createReader(Topic topic, const std::string& partition) {
   const TopicSpec& spec = topicSpec(topic);
   dds_qos_t* qos = createQos(spec);
-  const dds_entity_t reader = dds_create_reader(participant_, topicHandle(topic), qos, nullptr);
+  const dds_entity_t reader = dds_create_reader(subscriberIn(partition), topicHandle(topic), qos, nullptr);
   dds_delete_qos(qos);
-  if (reader < 0) throw std::runtime_error(std::string("DDS reader of ") + spec.name + ": " + ddsError(reader));
+  if (reader < 0)
+    throw std::runtime_error(std::string("DDS reader of ") + spec.name + " in partition " + partition + ": " +
+                             ddsError(reader) + (secure_ ? " (not in this participant's permissions?)" : ""));
   return reader;
 }
 

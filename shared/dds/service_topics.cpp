@@ -21,6 +21,15 @@ const TopicSpec& topicSpec(Topic topic) {
   return kSpecs[static_cast<int>(topic)];
 }
 
+std::string boatPartition(const std::string& boat_id) { return "boat/" + boat_id; }
+
+std::string boatOfPartition(const std::string& partition) {
+  const std::string prefix = "boat/";
+  if (partition.compare(0, prefix.size(), prefix) != 0) return {};
+  const std::string id = partition.substr(prefix.size());
+  return id.find_first_of("*?[]") == std::string::npos ? id : std::string();
+}
+
 dds_qos_t* createQos(const TopicSpec& spec) {
   dds_qos_t* qos = dds_create_qos();
   if (spec.reliable) {
@@ -29,12 +38,14 @@ dds_qos_t* createQos(const TopicSpec& spec) {
     dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
   }
   dds_qset_durability(qos, spec.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  // Instances are bounded too: samples that name ever new boat ids cannot make a reader grow without end.
   if (spec.keep_last > 0) {
     dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, spec.keep_last);
+    dds_qset_resource_limits(qos, DDS_LENGTH_UNLIMITED, kMaxInstances, DDS_LENGTH_UNLIMITED);
   } else {
     dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
     // Keep-all stays bounded: a boat that stops reading cannot make the server's memory grow without end.
-    dds_qset_resource_limits(qos, 256, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+    dds_qset_resource_limits(qos, 256, kMaxInstances, DDS_LENGTH_UNLIMITED);
   }
   return qos;
 }

@@ -22,6 +22,17 @@ struct TopicSpec {
 
 const TopicSpec& topicSpec(Topic topic);
 
+/// Instances (boats, for the per-boat topics) a reader or writer holds at most.
+inline constexpr int kMaxInstances = 1024;
+
+/// Partitions (docs/dds-topics.md). A boat publishes and reads in its own partition only; the shore reads
+/// every boat's; what the server tells everyone (catalog, its status, the fleet) is in the fleet partition.
+std::string boatPartition(const std::string& boat_id);
+inline constexpr const char* kEveryBoatPartition = "boat/*";
+inline constexpr const char* kFleetPartition = "fleet";
+/// The boat id of a boat partition name ("boat/<id>"); empty for any other name.
+std::string boatOfPartition(const std::string& partition);
+
 /// A new QoS object for the topic (the caller deletes it with dds_delete_qos).
 dds_qos_t* createQos(const TopicSpec& spec);
 

@@ -61,9 +61,10 @@ double cpuSeconds(pid_t pid) {
 class FleetLoad {
  public:
   FleetLoad(std::size_t boats, double pose_hz) : participant_(0, rivermap::dds::loadProfile(kProfile)), boats_(boats), pose_hz_(pose_hz) {
-    pose_ = participant_.createWriter(rivermap::dds::Topic::kBoatPose);
-    status_ = participant_.createWriter(rivermap::dds::Topic::kBoatStatus);
-    server_ = participant_.createWriter(rivermap::dds::Topic::kServerStatus);
+    // The console reads every boat's partition ("boat/*"): one of them carries the whole load.
+    pose_ = participant_.createWriter(rivermap::dds::Topic::kBoatPose, rivermap::dds::boatPartition("bench"));
+    status_ = participant_.createWriter(rivermap::dds::Topic::kBoatStatus, rivermap::dds::boatPartition("bench"));
+    server_ = participant_.createWriter(rivermap::dds::Topic::kServerStatus, rivermap::dds::kFleetPartition);
   }
 
   // Each boat publishes at its own phase of the period, as boats that are not synchronised do.
@@ -153,7 +154,7 @@ std::vector<double> followWebSocket(unsigned short port, const std::atomic<bool>
 // --dds-reader: the baseline. Takes every pose for `seconds` and prints its delays' p50 and p99 in ms.
 int runDdsReader(double seconds) {
   rivermap::dds::Participant participant(0, rivermap::dds::loadProfile(kProfile));
-  const dds_entity_t reader = participant.createReader(rivermap::dds::Topic::kBoatPose);
+  const dds_entity_t reader = participant.createReader(rivermap::dds::Topic::kBoatPose, rivermap::dds::kEveryBoatPartition);
   std::vector<double> delays_ms;
   void* samples[64] = {nullptr};
   dds_sample_info_t infos[64];

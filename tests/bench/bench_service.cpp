@@ -2,7 +2,10 @@
 // map, and 1, 10 and 50 simulated boats uploading real sweeps of a pass over loopback DDS, each at
 // --upload-hz. Prints, per fleet size, the offered and answered requests per second, the answers by status,
 // the latency p50 / p99 from upload to answer as the boat sees it, and the bytes per upload and correction.
-// The boats share one DDS participant (the server cannot tell: every sample is keyed by its boat id).
+// The boats share one DDS participant, each with its upload writer in its own partition (boat/<id>).
+// --secure: the same fleets again against a server with DDS Security (a PKI made by rivermap-pki; the bench
+// is enrolled as a "simulator", the one role that may publish as any boat) and the ratio secure / plain.
+// --flood: one more boat at 100 times --upload-hz beside --flood-boats boats, against their unloaded run.
 #include <malloc.h>
 #include <unistd.h>
 
@@ -10,13 +13,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <map>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <thread>
 
 #include "rivermap/relocalization.h"
 #include "shared/core/child_process.hpp"
+#include "shared/dds/service_topics.hpp"
 #include "shared/dataset/pass_dataset.hpp"
 #include "shared/dds/dds_profile.hpp"
 #include "shared/dds/message_conversions.hpp"
@@ -41,25 +47,234 @@ double quantile(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(k)];
 }
 
+
+struct Row {
+  std::size_t boats = 0;
+  double offered_per_s = 0.0, answered_per_s = 0.0, p50_ms = 0.0, p99_ms = 0.0;
+  std::map<int, std::size_t> by_status;
+  std::size_t lost = 0;
+  // The flooding boat, when there is one (not in the figures above)
+  std::size_t flood_sent = 0, flood_answered = 0, flood_throttle_notices = 0;
+};
+
+struct BenchSettings {
+  std::string map;
+  std::size_t workers = 2;
+  double upload_hz = 1.0;
+  std::vector<std::string> server_args;  ///< more rivermap-server options
+};
+
+// One rivermap-server (plain or secure) and the bench's participant, whose writers upload as the boats.
+class ServiceBench {
+ public:
+  ServiceBench(const BenchSettings& settings, const std::vector<Scan>& pool, const rivermap::dds::Matrix6d& covariance,
+               const std::filesystem::path& server_identity, const std::filesystem::path& bench_identity)
+      : settings_(settings), pool_(pool), covariance_(covariance) {
+    const std::string tag = "rivermap-bench-service-" + std::to_string(::getpid()) + (bench_identity.empty() ? "" : "-secure");
+    ::setenv("RIVERMAP_DDS_TAG", tag.c_str(), 1);
+    const std::string profile = RIVERMAP_SOURCE_DIR "/deploy/dds/loopback.xml";
+    std::vector<std::string> argv{std::string(RIVERMAP_BIN_DIR) + "/rivermap-server", settings.map, "--dds-profile", profile,
+                                  "--workers", std::to_string(settings.workers), "-q"};
+    if (!server_identity.empty()) argv.insert(argv.end(), {"--security", server_identity.string()});
+    argv.insert(argv.end(), settings.server_args.begin(), settings.server_args.end());
+    server_ = std::make_unique<rivermap::ChildProcess>(argv, std::vector<std::pair<std::string, std::string>>{{"RIVERMAP_DDS_TAG", tag}});
+    participant_ = std::make_unique<rivermap::dds::Participant>(0, rivermap::dds::loadProfile(profile), bench_identity);
+    reader_ = participant_->createReader(rivermap::dds::Topic::kCorrection, rivermap::dds::kEveryBoatPartition);
+    status_reader_ = participant_->createReader(rivermap::dds::Topic::kServerStatus, rivermap::dds::kFleetPartition);
+  }
+  ~ServiceBench() {
+    participant_.reset();
+    server_->signal(SIGTERM);
+    server_->wait(15s);
+  }
+
+  bool waitForServer() {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info;
+    for (const auto until = Clock::now() + 30s; Clock::now() < until; std::this_thread::sleep_for(50ms)) {
+      while (dds_take(status_reader_, samples, &info, 1, 1) > 0) {
+        const bool up = info.valid_data;
+        dds_return_loan(status_reader_, samples, 1);
+        samples[0] = nullptr;
+        if (up) return true;
+      }
+    }
+    return false;
+  }
+  /// Every boat's writer before the clock starts: a writer made later would miss its first uploads.
+  void prepareBoats(std::size_t boats) {
+    for (std::size_t b = 0; b < boats; ++b) writerOf(boatName(b));
+    writerOf(kFlooder);
+    std::this_thread::sleep_for(1s);
+  }
+
+  /// `boats` boats at upload_hz for `seconds`, plus `flooders` (0 or 1) boat at 100 times that.
+  Row run(std::size_t boats, double seconds, std::size_t flooders = 0) {
+    Row row;
+    row.boats = boats;
+    in_flight_.clear();
+    latency_ms_.clear();
+    std::size_t offered = 0;
+    const auto start = Clock::now();
+    const auto end = start + std::chrono::duration<double>(seconds);
+    const double period_s = 1.0 / settings_.upload_hz, flood_period_s = period_s / 100.0;
+    std::vector<double> next_s(boats);
+    for (std::size_t b = 0; b < boats; ++b) next_s[b] = period_s * static_cast<double>(b) / static_cast<double>(boats);
+    double next_flood_s = 0.0;
+    while (Clock::now() < end) {
+      const double now_s = std::chrono::duration<double>(Clock::now() - start).count();
+      for (std::size_t b = 0; b < boats; ++b) {
+        if (now_s < next_s[b]) continue;
+        next_s[b] += period_s;
+        if (upload(boatName(b))) ++offered;
+      }
+      while (flooders > 0 && now_s >= next_flood_s) {
+        next_flood_s += flood_period_s;
+        if (upload(kFlooder)) ++row.flood_sent;
+      }
+      drain(row);
+      std::this_thread::sleep_for(2ms);
+    }
+    for (const auto grace = Clock::now() + 5s; !in_flight_.empty() && Clock::now() < grace; std::this_thread::sleep_for(5ms))
+      drain(row);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    std::size_t answered = 0;
+    for (const auto& [status, count] : row.by_status) answered += count;
+    row.offered_per_s = static_cast<double>(offered) / seconds;
+    row.answered_per_s = static_cast<double>(answered - row.by_status[rivermap_msg_CORRECTION_BUSY]) / elapsed;
+    row.lost = in_flight_.size();
+    row.p50_ms = quantile(latency_ms_, 0.5);
+    row.p99_ms = quantile(latency_ms_, 0.99);
+    std::this_thread::sleep_for(2s);  // let the server's queue empty between runs
+    drain(row);
+    return row;
+  }
+  std::size_t uploadsSent() const { return uploads_sent_; }
+  std::size_t uploadBytes() const { return upload_bytes_; }
+
+ private:
+  static constexpr const char* kFlooder = "boat-flood";
+  static std::string boatName(std::size_t b) { return "boat-" + std::to_string(b + 1); }
+
+  dds_entity_t writerOf(const std::string& boat) {
+    auto found = writers_.find(boat);
+    if (found == writers_.end())
+      found = writers_.emplace(boat, participant_->createWriter(rivermap::dds::Topic::kScanUpload, rivermap::dds::boatPartition(boat))).first;
+    return found->second;
+  }
+  bool upload(const std::string& boat) {
+    const Scan& scan = pool_[(request_id_ + 7) % pool_.size()];
+    rivermap_msg_ScanUpload upload{};
+    rivermap::dds::copyBounded(upload.boat_id, boat);
+    upload.request_id = ++request_id_;
+    upload.scan_stamp = rivermap::dds::toStamp(scan.stamp_s);
+    rivermap::dds::toMessage(scan.T_map_sensor, covariance_, upload.prior);
+    upload.scale_m = rivermap::dds::kDefaultScanScale_m;
+    upload.xyz_q._buffer = const_cast<std::int16_t*>(scan.xyz_q.data());
+    upload.xyz_q._length = upload.xyz_q._maximum = static_cast<std::uint32_t>(scan.xyz_q.size());
+    if (boat != kFlooder) in_flight_[{boat, upload.request_id}] = Clock::now();  // most of its uploads go unanswered
+    if (dds_write(writerOf(boat), &upload) != DDS_RETCODE_OK) return false;
+    ++uploads_sent_;
+    upload_bytes_ += sizeof(rivermap_msg_ScanUpload) - sizeof(upload.xyz_q) + 4 + 2 * scan.xyz_q.size();
+    return true;
+  }
+  void drain(Row& row) {
+    void* samples[32] = {nullptr};
+    dds_sample_info_t infos[32];
+    for (int n = 0; (n = dds_take(reader_, samples, infos, 32, 32)) > 0;) {
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        const auto& c = *static_cast<const rivermap_msg_Correction*>(samples[i]);
+        const bool flooder = std::string(c.boat_id) == kFlooder;
+        if (flooder) {
+          ++(std::string(c.reason).rfind("throttled", 0) == 0 ? row.flood_throttle_notices : row.flood_answered);
+          continue;
+        }
+        const auto found = in_flight_.find({c.boat_id, c.request_id});
+        if (found == in_flight_.end()) continue;
+        if (c.status != rivermap_msg_CORRECTION_BUSY)  // a busy answer is instant and says nothing of matching
+          latency_ms_.push_back(std::chrono::duration<double, std::milli>(Clock::now() - found->second).count());
+        in_flight_.erase(found);
+        ++row.by_status[c.status];
+      }
+      dds_return_loan(reader_, samples, n);
+    }
+  }
+
+  BenchSettings settings_;
+  const std::vector<Scan>& pool_;
+  rivermap::dds::Matrix6d covariance_;
+  std::unique_ptr<rivermap::ChildProcess> server_;
+  std::unique_ptr<rivermap::dds::Participant> participant_;
+  dds_entity_t reader_ = 0, status_reader_ = 0;
+  std::map<std::string, dds_entity_t> writers_;
+  std::map<std::pair<std::string, std::uint32_t>, Clock::time_point> in_flight_;
+  std::vector<double> latency_ms_;
+  std::uint32_t request_id_ = 0;
+  std::size_t uploads_sent_ = 0, upload_bytes_ = 0;
+};
+
+void printHeader() {
+  std::printf("%6s %10s %10s %10s %8s %8s %8s %8s %10s %10s\n", "boats", "offered/s", "answered/s", "ok", "degen.", "fail",
+              "busy", "lost", "p50 [ms]", "p99 [ms]");
+}
+
+void printRow(Row& r) {
+  std::printf("%6zu %10.1f %10.1f %10zu %8zu %8zu %8zu %8zu %10.1f %10.1f\n", r.boats, r.offered_per_s, r.answered_per_s,
+              r.by_status[rivermap_msg_CORRECTION_OK], r.by_status[rivermap_msg_CORRECTION_DEGENERATE],
+              r.by_status[rivermap_msg_CORRECTION_FAILED] + r.by_status[rivermap_msg_CORRECTION_NO_MAP],
+              r.by_status[rivermap_msg_CORRECTION_BUSY], r.lost, r.p50_ms, r.p99_ms);
+  std::fflush(stdout);
+}
+
+std::vector<std::size_t> fleetSizes(const std::string& list) {
+  std::vector<std::size_t> sizes;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');) sizes.push_back(std::stoul(item));
+  return sizes;
+}
+
+// A PKI in a temporary folder: the server "shore" and the bench, enrolled as a simulator.
+std::filesystem::path makeBenchPki() {
+  const std::filesystem::path pki = std::filesystem::temp_directory_path() / ("rivermap_bench_pki_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(pki);
+  const std::string tool = std::string(RIVERMAP_BIN_DIR) + "/rivermap-pki";
+  for (const std::vector<std::string>& step : {std::vector<std::string>{tool, "init", pki.string()},
+                                               {tool, "enrol", pki.string(), "server", "shore"},
+                                               {tool, "enrol", pki.string(), "simulator", "bench"}}) {
+    rivermap::ChildProcess run(step, {});
+    if (run.wait(60s) != 0) throw std::runtime_error("rivermap-pki " + step[1] + " failed");
+  }
+  return pki;
+}
+
+double ratio(double a, double b) { return b > 0.0 ? a / b : 0.0; }
+
 }  // namespace
 
 int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
   CLI::App app{"bench_service: relocalizations per second one rivermap-server sustains for 1, 10 and 50 boats, with\n"
-               "latency p50 / p99 and the bytes per upload and per correction. Example:\n"
-               "  build/bin/bench_service --map out/demo/map_gt --pass out/demo/navigation"};
-  std::string map, pass_dir, fleets = "1,10,50";
-  double seconds = 20.0, upload_hz = 1.0, prior_sigma_m = 0.5;
-  std::size_t scans = 60, workers = 2;
-  app.add_option("--map", map, "map folder")->required();
+               "latency p50 / p99 and the bytes per upload and per correction; --secure: the same with DDS Security,\n"
+               "and the ratio; --flood: one boat at 100x the rate beside the others. Example:\n"
+               "  build/bin/bench_service --map out/demo/map_gt --pass out/demo/navigation --secure --flood"};
+  std::string pass_dir, fleets = "1,10,50";
+  BenchSettings settings;
+  double seconds = 20.0, prior_sigma_m = 0.5;
+  std::size_t scans = 60, flood_boats = 10;
+  bool secure = false, flood = false;
+  app.add_option("--map", settings.map, "map folder")->required();
   app.add_option("--pass", pass_dir, "pass whose sweeps (and ground truth, for the priors) the boats upload")->required();
   app.add_option("--fleets", fleets, "comma-separated fleet sizes")->capture_default_str();
   app.add_option("--seconds", seconds, "duration of each fleet size")->capture_default_str();
-  app.add_option("--upload-hz", upload_hz, "uploads per second per boat (the default client: 0.1)")->capture_default_str();
+  app.add_option("--upload-hz", settings.upload_hz, "uploads per second per boat (the default client: 0.1)")->capture_default_str();
   app.add_option("--scans", scans, "distinct sweeps the boats cycle through")->capture_default_str();
   app.add_option("--prior-sigma", prior_sigma_m, "prior sigma and perturbation scale [m] (yaw: 2 deg per 0.5 m)")->capture_default_str();
-  app.add_option("--workers", workers, "server worker threads")->capture_default_str();
+  app.add_option("--workers", settings.workers, "server worker threads")->capture_default_str();
+  app.add_flag("--secure", secure, "also run every fleet against a server with DDS Security, and print secure / plain");
+  app.add_flag("--flood", flood, "also run --flood-boats boats with and without one more boat at 100x --upload-hz");
+  app.add_option("--flood-boats", flood_boats, "boats beside the flooding one")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   const auto pass = rivermap::dataset::PassDataset::open(pass_dir);
@@ -90,122 +305,75 @@ int main(int argc, char** argv) {
   rivermap::dds::Matrix6d covariance = rivermap::dds::Matrix6d::Zero();
   covariance.diagonal() << prior_sigma_m * prior_sigma_m, prior_sigma_m * prior_sigma_m, 0.05 * 0.05, 0.035 * 0.035,
       0.035 * 0.035, sigma_yaw * sigma_yaw;
+  // The server's throttle admits each boat at the fleet's own rate (and a burst); the flooding boat exceeds it.
+  settings.server_args = {"--max-upload-hz", std::to_string(std::max(1.0, settings.upload_hz)), "--upload-burst", "3"};
+  const std::vector<std::size_t> sizes = fleetSizes(fleets);
+  const std::size_t most_boats = std::max(flood ? flood_boats : 0, *std::max_element(sizes.begin(), sizes.end()));
 
-  const std::string tag = "rivermap-bench-service-" + std::to_string(::getpid());
-  ::setenv("RIVERMAP_DDS_TAG", tag.c_str(), 1);
-  const std::string profile = RIVERMAP_SOURCE_DIR "/deploy/dds/loopback.xml";
-  const std::string bin = RIVERMAP_BIN_DIR;
-  rivermap::ChildProcess server({bin + "/rivermap-server", map, "--dds-profile", profile, "--workers", std::to_string(workers), "-q"},
-                                {{"RIVERMAP_DDS_TAG", tag}});
-  rivermap::dds::Participant participant(0, rivermap::dds::loadProfile(profile));
-  const dds_entity_t writer = participant.createWriter(rivermap::dds::Topic::kScanUpload);
-  const dds_entity_t reader = participant.createReader(rivermap::dds::Topic::kCorrection);
-  const dds_entity_t status_reader = participant.createReader(rivermap::dds::Topic::kServerStatus);
-  {  // wait for the server
-    const auto until = Clock::now() + 30s;
-    void* samples[1] = {nullptr};
-    dds_sample_info_t info;
-    bool up = false;
-    while (!up && Clock::now() < until) {
-      if (dds_take(status_reader, samples, &info, 1, 1) > 0) {
-        up = info.valid_data;
-        dds_return_loan(status_reader, samples, 1);
-        samples[0] = nullptr;
-      }
-      std::this_thread::sleep_for(50ms);
-    }
-    if (!up) {
+  std::printf("map %s, pass %s: %zu scans cycled, prior sigma %.2f m / %.1f deg, server --workers %zu, %.2f uploads/s per boat\n",
+              settings.map.c_str(), pass_dir.c_str(), pool.size(), prior_sigma_m, sigma_yaw * 180.0 / M_PI, settings.workers,
+              settings.upload_hz);
+  std::printf("allocator: glibc, M_MMAP_THRESHOLD=256MiB M_TRIM_THRESHOLD=512MiB (bench); the server sets 64MiB / 256MiB\n");
+  std::vector<Row> plain_rows, secure_rows;
+  Row unloaded, flooded;
+  std::size_t uploads_sent = 0, upload_bytes = 0;
+  {
+    ServiceBench bench(settings, pool, covariance, {}, {});
+    if (!bench.waitForServer()) {
       std::fprintf(stderr, "bench_service: no server status within 30 s\n");
       return 1;
     }
-  }
-  std::this_thread::sleep_for(1s);
-
-  std::size_t upload_bytes = 0, uploads_sent = 0;
-  std::printf("map %s, pass %s: %zu scans cycled, prior sigma %.2f m / %.1f deg, server --workers %zu\n", map.c_str(),
-              pass_dir.c_str(), pool.size(), prior_sigma_m, sigma_yaw * 180.0 / M_PI, workers);
-  std::printf("allocator: glibc, M_MMAP_THRESHOLD=256MiB M_TRIM_THRESHOLD=512MiB (bench and server)\n");
-  std::printf("%6s %10s %10s %10s %8s %8s %8s %8s %10s %10s\n", "boats", "offered/s", "answered/s", "ok", "degen.", "fail",
-              "busy", "lost", "p50 [ms]", "p99 [ms]");
-  std::uint32_t request_id = 0;
-  std::stringstream list(fleets);
-  for (std::string item; std::getline(list, item, ',');) {
-    const std::size_t boats = std::stoul(item);
-    std::map<std::pair<std::string, std::uint32_t>, Clock::time_point> in_flight;
-    std::vector<double> latency_ms;
-    std::map<int, std::size_t> by_status;
-    std::size_t offered = 0;
-    const auto start = Clock::now();
-    const auto end = start + std::chrono::duration<double>(seconds);
-    const double period_s = 1.0 / upload_hz;
-    std::vector<double> next_s(boats);
-    for (std::size_t b = 0; b < boats; ++b) next_s[b] = period_s * static_cast<double>(b) / static_cast<double>(boats);
-    auto drain = [&] {
-      void* samples[32] = {nullptr};
-      dds_sample_info_t infos[32];
-      for (;;) {
-        const int n = dds_take(reader, samples, infos, 32, 32);
-        if (n <= 0) return;
-        for (int i = 0; i < n; ++i) {
-          if (!infos[i].valid_data) continue;
-          const auto& c = *static_cast<const rivermap_msg_Correction*>(samples[i]);
-          const auto found = in_flight.find({c.boat_id, c.request_id});
-          if (found == in_flight.end()) continue;
-          if (c.status != rivermap_msg_CORRECTION_BUSY)  // a busy answer is instant and says nothing of matching
-            latency_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - found->second).count());
-          in_flight.erase(found);
-          ++by_status[c.status];
-        }
-        dds_return_loan(reader, samples, n);
-      }
-    };
-    while (Clock::now() < end) {
-      const double now_s = std::chrono::duration<double>(Clock::now() - start).count();
-      for (std::size_t b = 0; b < boats; ++b) {
-        if (now_s < next_s[b]) continue;
-        next_s[b] += period_s;
-        const Scan& scan = pool[(request_id + b) % pool.size()];
-        rivermap_msg_ScanUpload upload{};
-        const std::string boat = "boat-" + std::to_string(b + 1);
-        rivermap::dds::copyBounded(upload.boat_id, boat);
-        upload.request_id = ++request_id;
-        upload.scan_stamp = rivermap::dds::toStamp(scan.stamp_s);
-        rivermap::dds::toMessage(scan.T_map_sensor, covariance, upload.prior);
-        upload.scale_m = rivermap::dds::kDefaultScanScale_m;
-        upload.xyz_q._buffer = const_cast<std::int16_t*>(scan.xyz_q.data());
-        upload.xyz_q._length = upload.xyz_q._maximum = static_cast<std::uint32_t>(scan.xyz_q.size());
-        in_flight[{boat, upload.request_id}] = Clock::now();
-        if (dds_write(writer, &upload) == DDS_RETCODE_OK) {
-          ++offered;
-          ++uploads_sent;
-          upload_bytes += sizeof(rivermap_msg_ScanUpload) - sizeof(upload.xyz_q) + 4 + 2 * scan.xyz_q.size();
-        }
-      }
-      drain();
-      std::this_thread::sleep_for(2ms);
+    bench.prepareBoats(most_boats);
+    std::printf("\nplain DDS\n");
+    printHeader();
+    for (const std::size_t boats : sizes) {
+      plain_rows.push_back(bench.run(boats, seconds));
+      printRow(plain_rows.back());
     }
-    const auto grace = Clock::now() + 5s;  // answers still on their way
-    while (!in_flight.empty() && Clock::now() < grace) {
-      drain();
-      std::this_thread::sleep_for(5ms);
+    if (flood) {
+      unloaded = bench.run(flood_boats, seconds);
+      flooded = bench.run(flood_boats, seconds, 1);
     }
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-    std::size_t answered = 0;
-    for (const auto& [status, count] : by_status) answered += count;
-    std::printf("%6zu %10.1f %10.1f %10zu %8zu %8zu %8zu %8zu %10.1f %10.1f\n", boats, static_cast<double>(offered) / seconds,
-                static_cast<double>(answered - by_status[rivermap_msg_CORRECTION_BUSY]) / elapsed,
-                by_status[rivermap_msg_CORRECTION_OK], by_status[rivermap_msg_CORRECTION_DEGENERATE],
-                by_status[rivermap_msg_CORRECTION_FAILED] + by_status[rivermap_msg_CORRECTION_NO_MAP],
-                by_status[rivermap_msg_CORRECTION_BUSY], in_flight.size(), quantile(latency_ms, 0.5), quantile(latency_ms, 0.99));
-    std::fflush(stdout);
-    std::this_thread::sleep_for(2s);  // let the server's queue empty between fleet sizes
-    drain();
+    uploads_sent = bench.uploadsSent();
+    upload_bytes = bench.uploadBytes();
   }
-  std::printf("bytes per upload %.0f (CDR payload: %zu uploads); bytes per correction %zu (fixed size, reason <= 160)\n",
+  if (secure) {
+    const std::filesystem::path pki = makeBenchPki();
+    {
+      ServiceBench bench(settings, pool, covariance, pki / "identities/shore", pki / "identities/bench");
+      if (!bench.waitForServer()) {
+        std::fprintf(stderr, "bench_service: no status from the secure server within 30 s\n");
+        return 1;
+      }
+      bench.prepareBoats(most_boats);
+      std::printf("\nDDS Security (governance: discovery and liveliness encrypted, payloads encrypted, metadata signed)\n");
+      printHeader();
+      for (const std::size_t boats : sizes) {
+        secure_rows.push_back(bench.run(boats, seconds));
+        printRow(secure_rows.back());
+      }
+    }
+    std::filesystem::remove_all(pki);
+    std::printf("\nsecure / plain, same run\n%6s %12s %10s %10s\n", "boats", "answered/s", "p50", "p99");
+    for (std::size_t i = 0; i < sizes.size(); ++i)
+      std::printf("%6zu %12.2f %10.2f %10.2f\n", sizes[i], ratio(secure_rows[i].answered_per_s, plain_rows[i].answered_per_s),
+                  ratio(secure_rows[i].p50_ms, plain_rows[i].p50_ms), ratio(secure_rows[i].p99_ms, plain_rows[i].p99_ms));
+  }
+  if (flood) {
+    std::printf("\nflood (plain DDS): %zu boats at %.2f uploads/s, then the same with one more boat at %.0f uploads/s\n",
+                flood_boats, settings.upload_hz, 100.0 * settings.upload_hz);
+    printHeader();
+    printRow(unloaded);
+    printRow(flooded);
+    std::printf("the others under the flood / unloaded: p50 %.2f, p99 %.2f; the flooding boat: %zu sent, %zu answered, "
+                "%zu throttle notices\n",
+                ratio(flooded.p50_ms, unloaded.p50_ms), ratio(flooded.p99_ms, unloaded.p99_ms), flooded.flood_sent,
+                flooded.flood_answered, flooded.flood_throttle_notices);
+  }
+  std::printf("\nbytes per upload %.0f (CDR payload: %zu uploads, plain run); bytes per correction %zu (fixed size, reason <= 160)\n",
               uploads_sent ? static_cast<double>(upload_bytes) / static_cast<double>(uploads_sent) : 0.0, uploads_sent,
               sizeof(rivermap_msg_Correction));
   std::printf("answered/s and latency count relocalizations (busy answers excluded); latency: upload to answer as the\n"
               "boat sees it. The default client uploads every 10 s (0.1 Hz): 50 such boats offer 5 requests/s.\n");
-  server.signal(SIGTERM);
-  return server.wait(15s) == 0 ? 0 : 1;
+  return 0;
 }

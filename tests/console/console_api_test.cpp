@@ -118,12 +118,13 @@ class ConsoleApiTest : public test::TempDirTest {
 class FakeFleet {
  public:
   FakeFleet() : participant_(0, dds::loadProfile(kProfile)) {
-    status_ = participant_.createWriter(dds::Topic::kBoatStatus);
-    pose_ = participant_.createWriter(dds::Topic::kBoatPose);
-    server_ = participant_.createWriter(dds::Topic::kServerStatus);
-    fleet_ = participant_.createWriter(dds::Topic::kFleetStatus);
-    correction_ = participant_.createWriter(dds::Topic::kCorrection);
-    catalog_ = participant_.createWriter(dds::Topic::kTileCatalog);
+    // The console reads every boat's partition ("boat/*"): one of them stands for all.
+    status_ = participant_.createWriter(dds::Topic::kBoatStatus, dds::boatPartition("boat-any"));
+    pose_ = participant_.createWriter(dds::Topic::kBoatPose, dds::boatPartition("boat-any"));
+    server_ = participant_.createWriter(dds::Topic::kServerStatus, dds::kFleetPartition);
+    fleet_ = participant_.createWriter(dds::Topic::kFleetStatus, dds::kFleetPartition);
+    correction_ = participant_.createWriter(dds::Topic::kCorrection, dds::boatPartition("boat-any"));
+    catalog_ = participant_.createWriter(dds::Topic::kTileCatalog, dds::kFleetPartition);
   }
 
   void publishBoat(const std::string& boat, double x_m, double y_m) {

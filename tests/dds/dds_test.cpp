@@ -47,16 +47,12 @@ TEST(dds_profile, MissingOrForeignFileIsNamed) {
   std::remove(foreign.c_str());
 }
 
-TEST(dds_profile, BothDeployProfilesStartAParticipant) {
+// The field profile is secure: tests/security starts a participant from it with an identity.
+TEST(dds_profile, TheLoopbackProfileStartsAParticipant) {
   ::setenv("RIVERMAP_DDS_TAG", ("rivermap-dds-test-" + std::to_string(::getpid())).c_str(), 1);
-  {
-    Participant loopback(110 + ::getpid() % 50, loadProfile(kProfiles + "loopback.xml"));
-    EXPECT_GT(loopback.handle(), 0);
-  }
-  ::setenv("RIVERMAP_DDS_INTERFACE", "lo", 1);
-  ::setenv("RIVERMAP_SERVER_ADDRESS", "127.0.0.1", 1);
-  Participant field(160 + ::getpid() % 50, loadProfile(kProfiles + "field.xml"));
-  EXPECT_GT(field.handle(), 0);
+  Participant loopback(110 + ::getpid() % 50, loadProfile(kProfiles + "loopback.xml"));
+  EXPECT_GT(loopback.handle(), 0);
+  EXPECT_FALSE(loopback.secure());
 }
 
 TEST(dds_topics, TableGivesTheDocumentedQos) {
@@ -77,8 +73,8 @@ TEST(dds_topics, CorrectionTravelsBetweenTwoParticipantsOfTheTable) {
   ASSERT_TRUE(domain.ok());
   Participant server(domain.id(), "");
   Participant boat(domain.id(), "");
-  const dds_entity_t writer = server.createWriter(Topic::kCorrection);
-  const dds_entity_t reader = boat.createReader(Topic::kCorrection);
+  const dds_entity_t writer = server.createWriter(Topic::kCorrection, boatPartition("boat-2"));
+  const dds_entity_t reader = boat.createReader(Topic::kCorrection, boatPartition("boat-2"));
   for (int i = 0; i < 500; ++i) {
     dds_publication_matched_status_t status;
     dds_get_publication_matched_status(writer, &status);

@@ -76,8 +76,12 @@ TEST_F(service_server, MalformedUnknownAndOversizedUploadsAreRejectedAndServingG
 
   // A raw writer, as a buggy or hostile client would have.
   dds::Participant raw(0, dds::loadProfile(kProfile));
-  const dds_entity_t writer = raw.createWriter(dds::Topic::kScanUpload);
-  const dds_entity_t reader = raw.createReader(dds::Topic::kCorrection);
+  // Each upload in the partition of the boat it names (the server drops the others: see the security tests).
+  const std::map<std::string, dds_entity_t> writers{
+      {"boat-1", raw.createWriter(dds::Topic::kScanUpload, dds::boatPartition("boat-1"))},
+      {"boat-2", raw.createWriter(dds::Topic::kScanUpload, dds::boatPartition("boat-2"))},
+      {"boat-9", raw.createWriter(dds::Topic::kScanUpload, dds::boatPartition("boat-9"))}};
+  const dds_entity_t reader = raw.createReader(dds::Topic::kCorrection, dds::kEveryBoatPartition);
   std::this_thread::sleep_for(1s);  // discovery of the new endpoints
   std::vector<int16_t> values(30, 200);
   auto upload = [&](const char* boat_id, std::uint32_t request_id) {
@@ -94,17 +98,17 @@ TEST_F(service_server, MalformedUnknownAndOversizedUploadsAreRejectedAndServingG
   };
   auto bad_length = upload("boat-1", 101);
   bad_length.xyz_q._length = 31;
-  ASSERT_EQ(dds_write(writer, &bad_length), DDS_RETCODE_OK);
+  ASSERT_EQ(dds_write(writers.at("boat-1"), &bad_length), DDS_RETCODE_OK);
   auto bad_prior = upload("boat-2", 102);
   bad_prior.prior.pose.position_m[1] = NAN;
-  ASSERT_EQ(dds_write(writer, &bad_prior), DDS_RETCODE_OK);
+  ASSERT_EQ(dds_write(writers.at("boat-2"), &bad_prior), DDS_RETCODE_OK);
   auto stranger = upload("boat-9", 103);
-  ASSERT_EQ(dds_write(writer, &stranger), DDS_RETCODE_OK);
+  ASSERT_EQ(dds_write(writers.at("boat-9"), &stranger), DDS_RETCODE_OK);
   std::vector<int16_t> too_many(3 * (rivermap_msg_kMaxScanPoints + 1), 1);
   auto oversized = upload("boat-1", 104);
   oversized.xyz_q._buffer = too_many.data();
   oversized.xyz_q._length = oversized.xyz_q._maximum = static_cast<uint32_t>(too_many.size());
-  EXPECT_NE(dds_write(writer, &oversized), DDS_RETCODE_OK);  // never leaves the boat
+  EXPECT_NE(dds_write(writers.at("boat-1"), &oversized), DDS_RETCODE_OK);  // never leaves the boat
 
   std::map<std::uint32_t, std::pair<int, std::string>> answers;
   const auto until = std::chrono::steady_clock::now() + 20s;

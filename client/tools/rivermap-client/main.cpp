@@ -33,7 +33,7 @@ std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop.store(true); }
 
 struct Options {
-  std::string pass_dir, config, out, log_path, profile, boat_id = "boat-1", tile_dir, nmea_udp, write_config;
+  std::string pass_dir, config, out, log_path, profile, boat_id = "boat-1", tile_dir, nmea_udp, write_config, security;
   int domain = 0, port_offset = 0;
   std::string gpsd_port = "2947";
   double wait_server_s = 0.0, duration_s = 0.0;
@@ -58,6 +58,10 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--boat-id", o.boat_id, "this boat's id (the key of its DDS samples)")->capture_default_str();
   app.add_option("--dds-profile", o.profile, "Cyclone DDS profile (deploy/dds/*.xml)");
   app.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
+  app.add_option("--security", o.security,
+                 "DDS Security identity folder (deploy/pki/rivermap-pki enrol ...; docs/security.md); needed by a profile\n"
+                 "with <Security> such as deploy/dds/field.xml. Default: $RIVERMAP_SECURITY_DIR")
+      ->envname("RIVERMAP_SECURITY_DIR");
   app.add_option("--every", o.runtime.upload_every, "upload every N-th placed sweep (the paper relocalizes every 10 s)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--rate", o.replay.rate, "replay speed: 1 = sensor rate, 2 = twice as fast, 0 = as fast as possible")
@@ -154,11 +158,13 @@ void sail(rivermap::onboard::SensorSource& source, rivermap::onboard::OnboardRun
   boat.drain(2.0);  // corrections still in flight are part of the log
 }
 
-rivermap::link::ShoreLinkConfig linkConfig(const std::string& boat_id, int domain, const std::string& profile) {
+rivermap::link::ShoreLinkConfig linkConfig(const std::string& boat_id, int domain, const std::string& profile,
+                                           const std::string& security) {
   rivermap::link::ShoreLinkConfig link;
   link.boat_id = boat_id;
   link.domain_id = static_cast<dds_domainid_t>(domain);
   if (!profile.empty()) link.dds_profile_xml = rivermap::dds::loadProfile(profile);
+  link.security_folder = security;
   return link;
 }
 
@@ -195,7 +201,7 @@ int runRecorded(const Options& o) {
   const auto pass = rivermap::dataset::PassDataset::open(o.pass_dir);
   rivermap::onboard::RuntimeConfig runtime = o.runtime;
   runtime.localizer.pass.lidar = o.replay.lidar;
-  rivermap::link::ShoreLink link(linkConfig(o.boat_id, o.domain, o.profile));
+  rivermap::link::ShoreLink link(linkConfig(o.boat_id, o.domain, o.profile, o.security));
   std::unique_ptr<rivermap::link::TileCache> tiles;
   if (!o.tile_dir.empty()) tiles = std::make_unique<rivermap::link::TileCache>(o.tile_dir);
   rivermap::onboard::RunLogs logs(o.out.empty() ? "client.tum" : o.out, o.log_path);
@@ -219,7 +225,7 @@ int runLive(Options o) {
   runtime.localizer.pass.lidar = config.odometryLidar().name;
   runtime.upload_every = config.upload_every;
   runtime.tile_radius_m = config.tile_radius_m;
-  rivermap::link::ShoreLink link(linkConfig(config.boat_id, config.dds_domain, config.dds_profile.string()));
+  rivermap::link::ShoreLink link(linkConfig(config.boat_id, config.dds_domain, config.dds_profile.string(), o.security));
   std::unique_ptr<rivermap::link::TileCache> tiles;
   if (!config.tile_cache.empty()) tiles = std::make_unique<rivermap::link::TileCache>(config.tile_cache);
   const std::string out = !o.out.empty() ? o.out : config.trajectory_log.string();

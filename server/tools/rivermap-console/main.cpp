@@ -30,6 +30,10 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--map", o.map, "map folder (map.json, tiles/) to draw the tiles from and list their provenance");
   app.add_option("--dds-profile", o.profile, "Cyclone DDS profile (XML; ${VAR:-default} references are expanded)");
   app.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
+  app.add_option("--security", o.console.security_folder,
+                 "DDS Security identity folder (deploy/pki/rivermap-pki enrol ...; docs/security.md); needed by a profile\n"
+                 "with <Security> such as deploy/dds/field.xml. Default: $RIVERMAP_SECURITY_DIR")
+      ->envname("RIVERMAP_SECURITY_DIR");
   app.add_option("--listen", c.http.address, "address to listen on; anything but loopback needs --token-file")
       ->capture_default_str();
   app.add_option("--port", c.http.port, "TCP port (0: any free one; the URL line says which)")->capture_default_str();

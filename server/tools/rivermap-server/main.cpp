@@ -38,10 +38,19 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("map", config.map_folder, "map folder (map.json, tiles/)")->required();
   app.add_option("--dds-profile", profile, "Cyclone DDS profile (XML; ${VAR:-default} references are expanded)");
+  app.add_option("--security", config.security_folder,
+                 "DDS Security identity folder (deploy/pki/rivermap-pki enrol ...; docs/security.md); needed by a profile\n"
+                 "with <Security> such as deploy/dds/field.xml. Default: $RIVERMAP_SECURITY_DIR")
+      ->envname("RIVERMAP_SECURITY_DIR");
   app.add_option("--domain", config.domain_id, "DDS domain id")->capture_default_str();
   app.add_option("--workers", config.workers, "relocalization threads")->capture_default_str();
   app.add_option("--queue", config.queue_capacity, "requests queued before new ones are answered 'busy'")
       ->capture_default_str();
+  app.add_option("--max-upload-hz", config.throttle.max_rate_hz,
+                 "uploads per second one boat may sustain; more are dropped and counted (the boat is told at most once\n"
+                 "a second, as a REJECTED answer)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--upload-burst", config.throttle.burst, "uploads one boat may send at once after a quiet while")
+      ->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   app.add_option("--boats", boats, "comma-separated boat ids served (others are rejected); default: any boat");
   app.add_option("--memory-budget-mb", budget_mb, "memory for loaded tiles; least recently used tiles leave")
       ->capture_default_str();
@@ -60,9 +69,9 @@ int main(int argc, char** argv) {
     config.tiles.memory_budget_bytes = budget_mb * 1024 * 1024;
     rivermap::service::ShoreServer server(config);
     if (!quiet)
-      std::fprintf(stderr, "rivermap-server: map %s (version %lld, %zu tiles), %zu workers, domain %d: serving\n",
+      std::fprintf(stderr, "rivermap-server: map %s (version %lld, %zu tiles), %zu workers, domain %d%s: serving\n",
                    config.map_folder.string().c_str(), server.manifest().map_version, server.manifest().tiles.size(),
-                   config.workers, static_cast<int>(config.domain_id));
+                   config.workers, static_cast<int>(config.domain_id), config.security_folder.empty() ? "" : ", DDS Security");
     rivermap::systemd::Notifier systemd;  // under systemd (Type=notify): ready once the map is loaded, then the watchdog
     systemd.ready("serving " + config.map_folder.string());
     server.run(g_stop, [&](double now_s) { systemd.alive(now_s); });
@@ -71,10 +80,11 @@ int main(int argc, char** argv) {
     if (!quiet)
       std::fprintf(stderr,
                    "rivermap-server: stopped: %llu answered (%llu ok), %llu rejected (%llu busy), %llu tile requests, "
-                   "%llu chunks\n",
+                   "%llu chunks, %llu dropped from another boat's partition, %llu throttled\n",
                    static_cast<unsigned long long>(c.answered), static_cast<unsigned long long>(c.ok),
                    static_cast<unsigned long long>(c.rejected), static_cast<unsigned long long>(c.busy),
-                   static_cast<unsigned long long>(c.tile_requests), static_cast<unsigned long long>(c.chunks_sent));
+                   static_cast<unsigned long long>(c.tile_requests), static_cast<unsigned long long>(c.chunks_sent),
+                   static_cast<unsigned long long>(c.wrong_partition), static_cast<unsigned long long>(c.throttled));
   } catch (const rivermap::InputError& error) {
     std::fprintf(stderr, "rivermap-server: %s\n", error.what());
     return 1;

@@ -30,6 +30,11 @@ BoatSpec parseBoat(const std::string& text) {
   return boat;
 }
 
+std::vector<std::string> FleetSettings::securityArgs(const std::string& name) const {
+  if (pki.empty()) return {};
+  return {"--security", (pki / "identities" / name).string()};
+}
+
 FleetBoat::FleetBoat(BoatSpec spec, const FleetSettings& settings, std::size_t index)
     : spec_(std::move(spec)), settings_(settings), index_(index) {
   dataset::PassDataset::open(spec_.pass);  // fail now, naming the folder, not in a child
@@ -43,6 +48,8 @@ void FleetBoat::startRecorded() {
                                 "-o", trajectory().string(), "-q", "--tiles", (settings_.out / (spec_.name + "_tiles")).string()};
   if (settings_.server) args.insert(args.end(), {"--wait-server", "30"});
   if (settings_.frames) args.insert(args.end(), {"--frames", std::to_string(settings_.frames)});
+  const auto security = settings_.securityArgs(spec_.name);
+  args.insert(args.end(), security.begin(), security.end());
   client_ = std::make_unique<ChildProcess>(args, settings_.env, log().string());
 }
 
@@ -57,6 +64,8 @@ void FleetBoat::startLiveClient() {
   if (writer.wait(std::chrono::seconds(30)) != 0) throw InputError(spec_.pass.string() + ": no boat configuration could be written (see " + log().string() + ")");
   notify_ = std::make_unique<NotifyListener>("rivermap-fleet-" + std::to_string(::getpid()) + "-" + spec_.name);
   std::vector<std::string> args{client, "--config", config.string(), "-o", trajectory().string(), "-q"};
+  const auto security = settings_.securityArgs(spec_.name);
+  args.insert(args.end(), security.begin(), security.end());
   if (settings_.server) args.insert(args.end(), {"--wait-server", "30"});
   auto env = settings_.env;
   env.emplace_back("NOTIFY_SOCKET", notify_->address());

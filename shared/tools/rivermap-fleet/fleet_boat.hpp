@@ -35,6 +35,9 @@ struct FleetSettings {
   double lidar_late_s = 3.0;  ///< the LiDARs start this long after the GNSS stream (a boat powering on)
   int port_offset = 100;      ///< boat i: LiDAR ports + port_offset + 20 i, gpsd on 22947 + port_offset + 20 i
   std::vector<std::string> replay_args;  ///< extra rivermap-replay options (faults) for every live boat
+  fs::path pki;  ///< DDS Security: each participant's identity is pki/identities/<name>; empty: plain
+  /// "--security <pki>/identities/<name>", or nothing when the fleet runs plain.
+  std::vector<std::string> securityArgs(const std::string& name) const;
 };
 
 class FleetBoat {

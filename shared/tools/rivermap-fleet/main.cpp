@@ -33,7 +33,7 @@ struct Options {
   double restart_after_s = 0.0, server_down_s = 3.0;
   int console_port = -1;  ///< negative: no console
   std::size_t workers = 2;
-  bool live = false;
+  bool live = false, secure = false;
   rivermap::fleet::FleetSettings fleet;
 };
 
@@ -60,9 +60,35 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--workers", o.workers, "server worker threads")->capture_default_str();
   app.add_option("--restart-server-after", o.restart_after_s, "kill the server (SIGKILL) after this many seconds and start it again");
   app.add_option("--server-down", o.server_down_s, "how long the killed server stays down [s]")->capture_default_str();
+  app.add_flag("--secure", o.secure,
+               "run every participant with DDS Security: a PKI is made in <out>/pki (rivermap-pki) with the server\n"
+               "'shore', the console 'console' and every boat enrolled under its name; docs/security.md");
   app.add_option("--console", o.console_port,
                  "also start rivermap-console on this port of 127.0.0.1 (0: any free one) and print its URL; its log is\n"
                  "<out>/console.log");
+}
+
+constexpr const char* kServerIdentity = "shore";
+constexpr const char* kConsoleIdentity = "console";
+
+// A fresh PKI in <out>/pki with the server, the console and every boat enrolled (rivermap-pki beside this
+// program); its identities are what each child is started with.
+fs::path makeFleetPki(const rivermap::fleet::FleetSettings& fleet, const std::vector<std::string>& boat_names) {
+  const fs::path pki = fleet.out / "pki";
+  const fs::path tool = fleet.bin / "rivermap-pki";
+  const fs::path log = fleet.out / "pki.log";
+  fs::remove_all(pki);
+  auto run = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), {tool.string()});
+    rivermap::ChildProcess step(args, {}, log.string());
+    if (step.wait(std::chrono::seconds(60)) != 0)
+      throw rivermap::InputError("rivermap-pki " + args[1] + " failed (see " + log.string() + ")");
+  };
+  run({"init", pki.string()});
+  run({"enrol", pki.string(), "server", kServerIdentity});
+  run({"enrol", pki.string(), "console", kConsoleIdentity});
+  for (const auto& name : boat_names) run({"enrol", pki.string(), "boat", name});
+  return pki;
 }
 
 // Starts rivermap-console beside the fleet and waits (10 s at most) for the URL it prints once it listens.
@@ -73,6 +99,8 @@ std::unique_ptr<rivermap::ChildProcess> startConsole(const Options& o, const riv
   std::vector<std::string> argv{(fleet.bin / "rivermap-console").string(), "--dds-profile", fleet.dds_profile.string(),
                                 "--port", std::to_string(o.console_port)};
   if (!o.map.empty()) argv.insert(argv.end(), {"--map", o.map});
+  const auto security = fleet.securityArgs(kConsoleIdentity);
+  argv.insert(argv.end(), security.begin(), security.end());
   auto console = std::make_unique<rivermap::ChildProcess>(argv, fleet.env, log.string());
   for (const double until_s = rivermap::steadySeconds() + 10.0; rivermap::steadySeconds() < until_s;) {
     std::ifstream in(log);
@@ -103,7 +131,9 @@ void startLive(std::vector<std::unique_ptr<FleetBoat>>& boats) {
   for (auto& boat : boats) boat->startStreams();
 }
 
-int run(Options& o) {
+// The settings every child shares: programs beside this one, the DDS profile, the output folder and a
+// discovery tag of the fleet's own (inherited when set, so that a test can choose it).
+std::string prepareFleet(Options& o) {
   auto& fleet = o.fleet;
   fleet.bin = fs::canonical("/proc/self/exe").parent_path();
   fleet.dds_profile = o.profile.empty() ? fleet.bin.parent_path().parent_path() / "deploy/dds/loopback.xml" : fs::path(o.profile);
@@ -117,64 +147,67 @@ int run(Options& o) {
   const std::string tag = inherited_tag ? inherited_tag : "rivermap-fleet-" + std::to_string(::getpid());
   fleet.env = {{"RIVERMAP_DDS_TAG", tag}};
   ::setenv("RIVERMAP_DDS_TAG", tag.c_str(), 1);  // the fleet's own participant discovers only its boats
-  rivermap::fleet::TopicRecorder topics(rivermap::dds::loadProfile(fleet.dds_profile.string()), fleet.out);
+  return tag;
+}
 
-  std::vector<std::unique_ptr<FleetBoat>> boats;
-  std::string names;
-  for (const auto& text : o.boats) {
-    boats.push_back(std::make_unique<FleetBoat>(rivermap::fleet::parseBoat(text), fleet, boats.size()));
-    names += (names.empty() ? "" : ",") + boats.back()->spec().name;
+// Starts (and, after a kill, starts again) rivermap-server for the fleet's boats.
+class FleetServer {
+ public:
+  FleetServer(const Options& o, std::string boat_names) : o_(o), boat_names_(std::move(boat_names)) {
+    fs::remove(o.fleet.out / "server.log");
+    start();
   }
-  auto startServer = [&]() -> std::unique_ptr<rivermap::ChildProcess> {
-    if (!fleet.server) return nullptr;
-    return std::make_unique<rivermap::ChildProcess>(
-        std::vector<std::string>{(fleet.bin / "rivermap-server").string(), o.map, "--dds-profile", fleet.dds_profile.string(),
-                                 "--workers", std::to_string(o.workers), "--boats", names},
-        fleet.env, (fleet.out / "server.log").string());
-  };
-  fs::remove(fleet.out / "server.log");
-  auto server = startServer();
-  auto console = startConsole(o, fleet);
-  std::fprintf(stderr, "rivermap-fleet: %s, %zu boats%s, DDS tag %s\n", fleet.server ? ("server on " + o.map).c_str() : "no server",
-               boats.size(), o.live ? " through the live path" : "", tag.c_str());
-  if (o.live)
-    startLive(boats);
-  else
-    for (auto& boat : boats) boat->startRecorded();
+  void start() {
+    const auto& fleet = o_.fleet;
+    if (!fleet.server) return;
+    std::vector<std::string> argv{(fleet.bin / "rivermap-server").string(), o_.map, "--dds-profile", fleet.dds_profile.string(),
+                                  "--workers", std::to_string(o_.workers), "--boats", boat_names_};
+    const auto security = fleet.securityArgs(kServerIdentity);
+    argv.insert(argv.end(), security.begin(), security.end());
+    process_ = std::make_unique<rivermap::ChildProcess>(argv, fleet.env, (fleet.out / "server.log").string());
+  }
+  /// SIGKILL, `down_s` of silence, and a new server.
+  void restart(double down_s) {
+    process_->signal(SIGKILL);
+    process_->wait(5s);
+    std::this_thread::sleep_for(std::chrono::duration<double>(down_s));
+    start();
+  }
+  bool running() const { return process_ != nullptr; }
+  /// SIGTERM; false when it did not stop cleanly.
+  bool stop() {
+    if (!process_) return true;
+    process_->signal(SIGTERM);
+    return process_->wait(15s) == 0;
+  }
 
+ private:
+  const Options& o_;
+  std::string boat_names_;
+  std::unique_ptr<rivermap::ChildProcess> process_;
+};
+
+// Polls the boats until every client has ended; kills and restarts the server once if asked to.
+void sailUntilDone(std::vector<std::unique_ptr<FleetBoat>>& boats, FleetServer& server, const Options& o) {
   const double started_s = rivermap::steadySeconds();
   bool restarted = o.restart_after_s <= 0.0;
   for (;;) {
     bool any = false;
     for (auto& boat : boats) any = boat->poll(rivermap::steadySeconds(), 2.0) || any;
-    if (!any) break;
+    if (!any) return;
     const double elapsed_s = rivermap::steadySeconds() - started_s;
-    if (server && !restarted && elapsed_s >= o.restart_after_s) {
+    if (server.running() && !restarted && elapsed_s >= o.restart_after_s) {
       std::fprintf(stderr, "rivermap-fleet: killing the server at %.1f s; back in %.1f s\n", elapsed_s, o.server_down_s);
-      server->signal(SIGKILL);
-      server->wait(5s);
-      std::this_thread::sleep_for(std::chrono::duration<double>(o.server_down_s));
-      server = startServer();
+      server.restart(o.server_down_s);
       restarted = true;
     }
     std::this_thread::sleep_for(100ms);
   }
-  topics.stop();
+}
+
+// The table: one row per boat, scored against its pass's ground truth; the number of boats that failed.
+int reportBoats(std::vector<std::unique_ptr<FleetBoat>>& boats, const rivermap::fleet::FleetSettings& fleet) {
   int failures = 0;
-  if (console) {
-    console->signal(SIGTERM);
-    if (console->wait(10s) != 0) {
-      std::fprintf(stderr, "rivermap-fleet: the console did not stop cleanly (see %s/console.log)\n", o.out.c_str());
-      ++failures;
-    }
-  }
-  if (server) {
-    server->signal(SIGTERM);
-    if (server->wait(15s) != 0) {
-      std::fprintf(stderr, "rivermap-fleet: the server did not stop cleanly (see %s/server.log)\n", o.out.c_str());
-      ++failures;
-    }
-  }
   rivermap::fleet::printHeader(stdout);
   for (auto& boat : boats) {
     const int rc = boat->finish();
@@ -187,6 +220,50 @@ int run(Options& o) {
     }
   }
   rivermap::fleet::printFooter(stdout);
+  return failures;
+}
+
+int run(Options& o) {
+  const std::string tag = prepareFleet(o);
+  auto& fleet = o.fleet;
+  std::vector<rivermap::fleet::BoatSpec> specs;
+  std::vector<std::string> boat_names;
+  for (const auto& text : o.boats) {
+    specs.push_back(rivermap::fleet::parseBoat(text));
+    boat_names.push_back(specs.back().name);
+  }
+  if (o.secure) fleet.pki = makeFleetPki(fleet, boat_names);
+  const fs::path recorder_identity = fleet.pki.empty() ? fs::path() : fleet.pki / "identities" / kConsoleIdentity;
+  rivermap::fleet::TopicRecorder topics(rivermap::dds::loadProfile(fleet.dds_profile.string()), fleet.out, recorder_identity);
+  std::vector<std::unique_ptr<FleetBoat>> boats;
+  std::string names;
+  for (auto& spec : specs) {
+    boats.push_back(std::make_unique<FleetBoat>(std::move(spec), fleet, boats.size()));
+    names += (names.empty() ? "" : ",") + boats.back()->spec().name;
+  }
+  FleetServer server(o, names);
+  auto console = startConsole(o, fleet);
+  std::fprintf(stderr, "rivermap-fleet: %s, %zu boats%s, DDS tag %s%s\n", fleet.server ? ("server on " + o.map).c_str() : "no server",
+               boats.size(), o.live ? " through the live path" : "", tag.c_str(), o.secure ? ", DDS Security" : "");
+  if (o.live)
+    startLive(boats);
+  else
+    for (auto& boat : boats) boat->startRecorded();
+  sailUntilDone(boats, server, o);
+  topics.stop();
+  int failures = 0;
+  if (console) {
+    console->signal(SIGTERM);
+    if (console->wait(10s) != 0) {
+      std::fprintf(stderr, "rivermap-fleet: the console did not stop cleanly (see %s/console.log)\n", o.out.c_str());
+      ++failures;
+    }
+  }
+  if (!server.stop()) {
+    std::fprintf(stderr, "rivermap-fleet: the server did not stop cleanly (see %s/server.log)\n", o.out.c_str());
+    ++failures;
+  }
+  failures += reportBoats(boats, fleet);
   return failures ? 1 : 0;
 }
 

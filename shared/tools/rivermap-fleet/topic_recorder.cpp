@@ -9,10 +9,11 @@
 
 namespace rivermap::fleet {
 
-TopicRecorder::TopicRecorder(const std::string& profile_xml, std::filesystem::path out)
-    : out_(std::move(out)), participant_(0, profile_xml) {
-  status_reader_ = participant_.createReader(dds::Topic::kBoatStatus);
-  pose_reader_ = participant_.createReader(dds::Topic::kBoatPose);
+TopicRecorder::TopicRecorder(const std::string& profile_xml, std::filesystem::path out,
+                             const std::filesystem::path& security_folder)
+    : out_(std::move(out)), participant_(0, profile_xml, security_folder) {
+  status_reader_ = participant_.createReader(dds::Topic::kBoatStatus, dds::kEveryBoatPartition);
+  pose_reader_ = participant_.createReader(dds::Topic::kBoatPose, dds::kEveryBoatPartition);
   thread_ = std::thread([this] { run(); });
 }
 

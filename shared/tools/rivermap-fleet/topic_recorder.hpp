@@ -16,8 +16,10 @@ namespace rivermap::fleet {
 
 class TopicRecorder {
  public:
+  /// `security_folder`: a console identity when the fleet runs secure; empty: plain.
   /// Throws std::runtime_error when the participant or a reader cannot be created.
-  TopicRecorder(const std::string& profile_xml, std::filesystem::path out);
+  TopicRecorder(const std::string& profile_xml, std::filesystem::path out,
+                const std::filesystem::path& security_folder = {});
   ~TopicRecorder();
   TopicRecorder(const TopicRecorder&) = delete;
   TopicRecorder& operator=(const TopicRecorder&) = delete;

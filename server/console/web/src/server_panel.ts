@@ -55,6 +55,7 @@ export class ServerPanel {
       ["tile memory", bytes(status.tile_memory_bytes)],
       ["workers, queue", `${status.workers ?? "–"}, ${status.queue_depth ?? "–"}`],
       ["answered / rejected / busy", `${status.requests_answered ?? 0} / ${status.requests_rejected ?? 0} / ${status.requests_busy ?? 0}`],
+      ["throttled / wrong partition", `${status.uploads_throttled ?? 0} / ${status.samples_wrong_partition ?? 0}`],
       ["latency p50 / p99", `${fixed(status.latency_p50_ms, 0)} / ${fixed(status.latency_p99_ms, 0)} ms`],
       ["boats seen", String(status.boats_seen ?? "–")],
     ];

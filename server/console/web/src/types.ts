@@ -80,6 +80,8 @@ export interface ServerStatus {
   requests_answered?: number;
   requests_rejected?: number;
   requests_busy?: number;
+  samples_wrong_partition?: number;
+  uploads_throttled?: number;
   latency_p50_ms?: number | null;
   latency_p99_ms?: number | null;
   boats_seen?: number;

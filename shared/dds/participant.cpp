@@ -74,29 +74,28 @@ dds_entity_t Participant::topicHandle(Topic topic) {
   return handle;
 }
 
-dds_entity_t Participant::publisherIn(const std::string& partition) {
-  const auto found = publishers_.find(partition);
-  if (found != publishers_.end()) return found->second;
+// The publisher or subscriber of a partition, made on first use (`create` is dds_create_publisher or
+// dds_create_subscriber).
+dds_entity_t Participant::groupIn(std::map<std::string, dds_entity_t>& groups, const std::string& partition,
+                                  dds_entity_t (*create)(dds_entity_t, const dds_qos_t*, const dds_listener_t*),
+                                  const char* what) {
+  const auto found = groups.find(partition);
+  if (found != groups.end()) return found->second;
   dds_qos_t* qos = dds_create_qos();
   dds_qset_partition1(qos, partition.c_str());
-  const dds_entity_t publisher = dds_create_publisher(participant_, qos, nullptr);
+  const dds_entity_t group = create(participant_, qos, nullptr);
   dds_delete_qos(qos);
-  if (publisher < 0) throw std::runtime_error("DDS publisher in partition " + partition + ": " + ddsError(publisher));
-  publishers_.emplace(partition, publisher);
-  return publisher;
+  if (group < 0) throw std::runtime_error(std::string("DDS ") + what + " in partition " + partition + ": " + ddsError(group));
+  groups.emplace(partition, group);
+  return group;
+}
+
+dds_entity_t Participant::publisherIn(const std::string& partition) {
+  return groupIn(publishers_, partition, dds_create_publisher, "publisher");
 }
 
 dds_entity_t Participant::subscriberIn(const std::string& partition) {
-  const auto found = subscribers_.find(partition);
-  if (found != subscribers_.end()) return found->second;
-  dds_qos_t* qos = dds_create_qos();
-  dds_qset_partition1(qos, partition.c_str());
-  const dds_entity_t subscriber = dds_create_subscriber(participant_, qos, nullptr);
-  dds_delete_qos(qos);
-  if (subscriber < 0)
-    throw std::runtime_error("DDS subscriber in partition " + partition + ": " + ddsError(subscriber));
-  subscribers_.emplace(partition, subscriber);
-  return subscriber;
+  return groupIn(subscribers_, partition, dds_create_subscriber, "subscriber");
 }
 
 dds_entity_t Participant::createWriter(Topic topic, const std::string& partition) {

@@ -38,6 +38,8 @@ class Participant {
 
  private:
   dds_entity_t topicHandle(Topic topic);
+  dds_entity_t groupIn(std::map<std::string, dds_entity_t>& groups, const std::string& partition,
+                       dds_entity_t (*create)(dds_entity_t, const dds_qos_t*, const dds_listener_t*), const char* what);
   dds_entity_t publisherIn(const std::string& partition);
   dds_entity_t subscriberIn(const std::string& partition);
 

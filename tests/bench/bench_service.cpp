@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
@@ -150,6 +151,16 @@ class ServiceBench {
     return row;
   }
   std::size_t uploadsSent() const { return uploads_sent_; }
+  /// The server's resident memory now and at its peak [MiB] (/proc), or -1 when unreadable.
+  std::pair<double, double> serverMemoryMib() const {
+    std::ifstream status("/proc/" + std::to_string(server_->pid()) + "/status");
+    double rss_kib = -1.0, peak_kib = -1.0;
+    for (std::string line; std::getline(status, line);) {
+      if (line.rfind("VmRSS:", 0) == 0) rss_kib = std::stod(line.substr(6));
+      if (line.rfind("VmHWM:", 0) == 0) peak_kib = std::stod(line.substr(6));
+    }
+    return {rss_kib / 1024.0, peak_kib / 1024.0};
+  }
   std::size_t uploadBytes() const { return upload_bytes_; }
 
  private:
@@ -316,23 +327,31 @@ int main(int argc, char** argv) {
   std::printf("allocator: glibc, M_MMAP_THRESHOLD=256MiB M_TRIM_THRESHOLD=512MiB (bench); the server sets 64MiB / 256MiB\n");
   std::vector<Row> plain_rows, secure_rows;
   Row unloaded, flooded;
+  std::pair<double, double> memory_before_flood{-1, -1}, memory_after_flood{-1, -1};
   std::size_t uploads_sent = 0, upload_bytes = 0;
-  {
-    ServiceBench bench(settings, pool, covariance, {}, {});
+  // The fleets against one server; false when it never said it was up.
+  auto runFleets = [&](ServiceBench& bench, const char* title, std::vector<Row>& rows) {
     if (!bench.waitForServer()) {
-      std::fprintf(stderr, "bench_service: no server status within 30 s\n");
-      return 1;
+      std::fprintf(stderr, "bench_service: no status from the %s server within 30 s\n", title);
+      return false;
     }
     bench.prepareBoats(most_boats);
-    std::printf("\nplain DDS\n");
+    std::printf("\n%s\n", title);
     printHeader();
     for (const std::size_t boats : sizes) {
-      plain_rows.push_back(bench.run(boats, seconds));
-      printRow(plain_rows.back());
+      rows.push_back(bench.run(boats, seconds));
+      printRow(rows.back());
     }
+    return true;
+  };
+  {
+    ServiceBench bench(settings, pool, covariance, {}, {});
+    if (!runFleets(bench, "plain DDS", plain_rows)) return 1;
     if (flood) {
       unloaded = bench.run(flood_boats, seconds);
+      memory_before_flood = bench.serverMemoryMib();
       flooded = bench.run(flood_boats, seconds, 1);
+      memory_after_flood = bench.serverMemoryMib();
     }
     uploads_sent = bench.uploadsSent();
     upload_bytes = bench.uploadBytes();
@@ -341,17 +360,9 @@ int main(int argc, char** argv) {
     const std::filesystem::path pki = makeBenchPki();
     {
       ServiceBench bench(settings, pool, covariance, pki / "identities/shore", pki / "identities/bench");
-      if (!bench.waitForServer()) {
-        std::fprintf(stderr, "bench_service: no status from the secure server within 30 s\n");
+      if (!runFleets(bench, "DDS Security (governance: discovery and liveliness encrypted, payloads encrypted, metadata signed)",
+                     secure_rows))
         return 1;
-      }
-      bench.prepareBoats(most_boats);
-      std::printf("\nDDS Security (governance: discovery and liveliness encrypted, payloads encrypted, metadata signed)\n");
-      printHeader();
-      for (const std::size_t boats : sizes) {
-        secure_rows.push_back(bench.run(boats, seconds));
-        printRow(secure_rows.back());
-      }
     }
     std::filesystem::remove_all(pki);
     std::printf("\nsecure / plain, same run\n%6s %12s %10s %10s\n", "boats", "answered/s", "p50", "p99");
@@ -369,6 +380,8 @@ int main(int argc, char** argv) {
                 "%zu throttle notices\n",
                 ratio(flooded.p50_ms, unloaded.p50_ms), ratio(flooded.p99_ms, unloaded.p99_ms), flooded.flood_sent,
                 flooded.flood_answered, flooded.flood_throttle_notices);
+    std::printf("server memory: %.0f MiB resident before the flood, %.0f MiB after (peak %.0f MiB)\n",
+                memory_before_flood.first, memory_after_flood.first, memory_after_flood.second);
   }
   std::printf("\nbytes per upload %.0f (CDR payload: %zu uploads, plain run); bytes per correction %zu (fixed size, reason <= 160)\n",
               uploads_sent ? static_cast<double>(upload_bytes) / static_cast<double>(uploads_sent) : 0.0, uploads_sent,

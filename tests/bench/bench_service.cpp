@@ -360,7 +360,7 @@ int main(int argc, char** argv) {
     const std::filesystem::path pki = makeBenchPki();
     {
       ServiceBench bench(settings, pool, covariance, pki / "identities/shore", pki / "identities/bench");
-      if (!runFleets(bench, "DDS Security (governance: discovery and liveliness encrypted, payloads encrypted, metadata signed)",
+      if (!runFleets(bench, "DDS Security (governance: discovery and liveliness encrypted, payloads encrypted, metadata signed, corrections and tiles with origin authentication)",
                      secure_rows))
         return 1;
     }

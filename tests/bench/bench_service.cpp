@@ -360,8 +360,10 @@ int main(int argc, char** argv) {
     const std::filesystem::path pki = makeBenchPki();
     {
       ServiceBench bench(settings, pool, covariance, pki / "identities/shore", pki / "identities/bench");
-      if (!runFleets(bench, "DDS Security (governance: discovery and liveliness encrypted, payloads encrypted, metadata signed, corrections and tiles with origin authentication)",
-                     secure_rows))
+      const char* title =
+          "DDS Security (governance: discovery and liveliness encrypted, payloads encrypted, metadata signed,\n"
+          "corrections and tiles with origin authentication)";
+      if (!runFleets(bench, title, secure_rows))
         return 1;
     }
     std::filesystem::remove_all(pki);

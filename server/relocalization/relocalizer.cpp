@@ -47,6 +47,20 @@ bool validCovariance(const Matrix6d& covariance) {
 
 const char* const kAxisNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
 
+// What the valley profile of a fine match says, scaled from its subset of points to the whole fine set.
+struct ValleyReading {
+  double evidence = 0.0;           ///< rise beside the minimum, points' worth
+  double second_gap = 0.0;         ///< a second minimum costs this much more (inf: none)
+  double shift_m = 0.0;            ///< how far the profile moved the ICP's answer
+  double second_distance_m = 0.0;  ///< from the minimum to the second one
+};
+
+// Whether two poses are distinct solutions: farther apart than limit_m in x, y or turned by more than limit_rad.
+bool apart(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double limit_m, double limit_rad) {
+  const double turn = std::abs(std::remainder(yawOf(a.linear()) - yawOf(b.linear()), 2.0 * M_PI));
+  return (a.translation().head<2>() - b.translation().head<2>()).norm() > limit_m || turn > limit_rad;
+}
+
 }  // namespace
 
 const char* toString(RelocalizationStatus status) {
@@ -116,14 +130,16 @@ Relocalizer::Evaluation Relocalizer::evaluate(const Eigen::Isometry3d& T) const 
   return e;
 }
 
-struct Relocalizer::Refined {
+struct Relocalizer::FineMatch {
+  Eigen::Isometry3d T_start = Eigen::Isometry3d::Identity();  ///< where the fine stage began (coarse peak or prior)
   Eigen::Isometry3d T_map_sensor = Eigen::Isometry3d::Identity();
   Evaluation evaluation;
   int iterations = 0;
+  ValleyReading valley;
 };
 
-Relocalizer::Refined Relocalizer::refine(const Eigen::Isometry3d& guess, const std::array<double, 6>& prior_information, bool wide,
-                                         int iterations) {
+Relocalizer::FineMatch Relocalizer::refine(const Eigen::Isometry3d& guess, const std::array<double, 6>& prior_information, bool wide,
+                                           int iterations) {
   registration::IcpConfig icp = config_.icp;
   icp.prior_information = prior_information;
   Eigen::Isometry3d start = guess;
@@ -141,13 +157,18 @@ Relocalizer::Refined Relocalizer::refine(const Eigen::Isometry3d& guess, const s
   if (iterations > 0) icp.max_iterations = iterations;
   icp_.setConfig(icp);
   const registration::IcpResult matched = icp_.align(selector_.fine(), tile_set_, start);
-  return {matched.T_map_sensor, evaluate(matched.T_map_sensor), done + matched.iterations};
+  FineMatch match;
+  match.T_start = guess;
+  match.T_map_sensor = matched.T_map_sensor;
+  match.evaluation = evaluate(matched.T_map_sensor);
+  match.iterations = done + matched.iterations;
+  return match;
 }
 
 // The weakest direction of x, y and yaw (yaw scaled to metres as the degeneracy analysis does) in the
 // information of the match, as a sensor-frame tangent (translation part of unit length or less).
-Eigen::Matrix<double, 6, 1> Relocalizer::weakestDirection(const Refined& refined) const {
-  const Matrix6d& H = refined.evaluation.information;
+Eigen::Matrix<double, 6, 1> Relocalizer::weakestDirection(const FineMatch& match) const {
+  const Matrix6d& H = match.evaluation.information;
   const double scale = config_.icp.degeneracy.rotation_scale_m;
   Eigen::Matrix3d M;
   const int axes[3] = {0, 1, 5};
@@ -160,236 +181,350 @@ Eigen::Matrix<double, 6, 1> Relocalizer::weakestDirection(const Refined& refined
   return direction;
 }
 
-const ValleyProfile& Relocalizer::alongValley(Refined& refined, const std::array<double, 6>& pull) {
+const ValleyProfile& Relocalizer::alongValley(FineMatch& match, const std::array<double, 6>& pull) {
   const auto& fine = selector_.fine();
   profile_points_.clear();
   const std::size_t stride = std::max<std::size_t>(1, (fine.size() + config_.profile_points - 1) / std::max<std::size_t>(1, config_.profile_points));
   for (std::size_t i = 0; i < fine.size(); i += stride) profile_points_.push_back(fine[i]);
-  const ValleyProfile& profile = valley_.profile(profile_points_, tile_set_, refined.T_map_sensor, weakestDirection(refined), pull);
-  refined.T_map_sensor = profile.T_best;
-  refined.evaluation = evaluate(profile.T_best);
+  const ValleyProfile& profile = valley_.profile(profile_points_, tile_set_, match.T_map_sensor, weakestDirection(match), pull);
+  match.T_map_sensor = profile.T_best;
+  match.evaluation = evaluate(profile.T_best);
   return profile;
 }
 
-RelocalizationResult Relocalizer::relocalize(const RelocalizationRequest& request) {
-  const auto start = Clock::now();
-  RelocalizationResult result;
-  result.stamp_s = request.stamp_s;
-  result.input_points = request.scan_sensor.size();
-  result.T_map_sensor = request.T_map_sensor_prior;
-  result.covariance = request.prior_covariance;
-  const auto finish = [&](RelocalizationStatus status, std::string reason) {
+// What the stages of one request hand each other: the request, what the earlier stages found, the answer so
+// far and the result being filled in.
+struct Relocalizer::Attempt {
+  explicit Attempt(const RelocalizationRequest& request_) : request(request_), prior(request_.T_map_sensor_prior) {
+    result.stamp_s = request.stamp_s;
+    result.input_points = request.scan_sensor.size();
+    result.T_map_sensor = prior;
+    result.covariance = request.prior_covariance;
+  }
+
+  /// Decides the status: no later stage runs. Returns false, for stages to `return attempt.finish(...)`.
+  bool finish(RelocalizationStatus status, std::string reason) {
     result.status = status;
     result.reason = std::move(reason);
     result.timings.total_ms = msSince(start);
-    return result;
-  };
+    return false;
+  }
 
-  const Eigen::Isometry3d& prior = request.T_map_sensor_prior;
+  /// A fine stage's start at a coarse peak (x, y, yaw): the prior's z, roll and pitch.
+  Eigen::Isometry3d guessAt(const Eigen::Vector3d& peak_pose) const {
+    Eigen::Isometry3d guess = prior;
+    guess.linear() = Eigen::AngleAxisd(peak_pose.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_level;
+    guess.translation() = Eigen::Vector3d(peak_pose.x(), peak_pose.y(), prior.translation().z());
+    return guess;
+  }
+
+  const Clock::time_point start = Clock::now();
+  const RelocalizationRequest& request;
+  const Eigen::Isometry3d& prior;
+  RelocalizationResult result;
+  ScanSelectionCounts counts;
+  // The window (gatherTiles): half widths x, y [m] (map axes) and yaw [rad] about the prior.
+  Eigen::Vector3d window_half = Eigen::Vector3d::Zero();
+  bool coarse = false;  ///< the window is wider than the fine stage's capture
+  Eigen::Vector2d prior_xy_m = Eigen::Vector2d::Zero();
+  // The prior in the fine stage's terms (weighPrior).
+  double prior_yaw_rad = 0.0;
+  Eigen::Matrix3d R_level = Eigen::Matrix3d::Identity();  ///< the prior's levelling (levellingOf)
+  Matrix6d prior_information = Matrix6d::Zero();          ///< sensor frame
+  std::array<double, 6> pull{};                           ///< the ICP's and the profile's pull per sensor axis
+  double valley_per_point = 1.0;                          ///< fine points per profile point
+  CoarsePeak peak;  ///< the best coarse peak (searchCoarse)
+  FineMatch best;   ///< the answer so far
+};
+
+// The stages in the order of docs/relocalization.md; the first one that decides the status ends the request.
+RelocalizationResult Relocalizer::relocalize(const RelocalizationRequest& request) {
+  Attempt attempt(request);
+  if (!checkRequest(attempt) || !gatherTiles(attempt) || !checkBand(attempt)) return attempt.result;  // 1. checks, band
+  weighPrior(attempt);
+  const bool overlaps = attempt.coarse ? searchCoarse(attempt) : scoreAtPrior(attempt);  // 2. coarse search
+  if (!overlaps) return attempt.result;
+  const Eigen::Isometry3d T_start = attempt.coarse ? attempt.guessAt(attempt.peak.pose) : attempt.prior;
+  attempt.best = registerFine(attempt, T_start);                              // 3, 4. fine registration, valley profile
+  if (attempt.coarse && !checkDistinctPeaks(attempt)) return attempt.result;  // 5. distinct peaks
+  reportMatch(attempt);                                                       // 6. verdict
+  judgeMatch(attempt);
+  return attempt.result;
+}
+
+// Checks: a prior that is no rigid transform, or a covariance that is none, is refused before anything runs;
+// then the scan selection at the prior (scan_selection); a scan without one valid point is refused.
+bool Relocalizer::checkRequest(Attempt& attempt) {
+  const Eigen::Isometry3d& prior = attempt.prior;
   if (!prior.matrix().allFinite() || !prior.linear().isUnitary(1e-6))
-    return finish(RelocalizationStatus::kFailed, "invalid prior: T_map_sensor is not a finite rigid transform");
-  if (!validCovariance(request.prior_covariance))
-    return finish(RelocalizationStatus::kFailed, "invalid prior covariance: not finite, symmetric with a positive diagonal");
+    return attempt.finish(RelocalizationStatus::kFailed, "invalid prior: T_map_sensor is not a finite rigid transform");
+  if (!validCovariance(attempt.request.prior_covariance))
+    return attempt.finish(RelocalizationStatus::kFailed, "invalid prior covariance: not finite, symmetric with a positive diagonal");
   const auto& geometry = tiles_.geometry();
-  const ScanSelectionCounts counts = selector_.select(request.scan_sensor, prior, geometry.band_min_z_m, geometry.band_max_z_m);
-  result.invalid_points = counts.invalid;
-  result.band_points = counts.band;
-  result.fine_points = counts.fine;
+  attempt.counts = selector_.select(attempt.request.scan_sensor, prior, geometry.band_min_z_m, geometry.band_max_z_m);
+  const ScanSelectionCounts& counts = attempt.counts;
+  attempt.result.invalid_points = counts.invalid;
+  attempt.result.band_points = counts.band;
+  attempt.result.fine_points = counts.fine;
   if (counts.valid == 0)
-    return finish(RelocalizationStatus::kFailed,
-                  format("empty scan: no valid point (%.0f points, %.0f NaN/inf, %.0f outside %.1f-%.1f m)",
-                         static_cast<double>(counts.input), static_cast<double>(counts.invalid),
-                         static_cast<double>(counts.out_of_range), config_.scan.min_range_m, config_.scan.max_range_m));
+    return attempt.finish(RelocalizationStatus::kFailed,
+                          format("empty scan: no valid point (%.0f points, %.0f NaN/inf, %.0f outside %.1f-%.1f m)",
+                                 static_cast<double>(counts.input), static_cast<double>(counts.invalid),
+                                 static_cast<double>(counts.out_of_range), config_.scan.min_range_m, config_.scan.max_range_m));
+  return true;
+}
 
-  // The window: window_sigmas of the prior along x, y (map) and yaw; coarse only beyond the capture range.
-  const Matrix6d& P = request.prior_covariance;
-  const Eigen::Vector3d half(config_.window_sigmas * std::sqrt(P(0, 0)), config_.window_sigmas * std::sqrt(P(1, 1)),
-                             std::min(M_PI, config_.window_sigmas * std::sqrt(P(5, 5))));
-  const bool coarse = std::max(half.x(), half.y()) > config_.capture_m || half.z() > config_.capture_rad;
-  const Eigen::Vector2d t0 = prior.translation().head<2>();
-  const Eigen::Vector2d extent =
-      (coarse ? Eigen::Vector2d(half.head<2>()) : Eigen::Vector2d::Zero().eval()) + Eigen::Vector2d::Constant(counts.max_range_m + 1.0);
+// The window and the map around it: window_sigmas of the prior along x, y (map) and yaw; the coarse search
+// runs only when that is wider than the fine stage's capture. The tiles meeting the window widened by the
+// scan's reach are the map of this request; none: no_map.
+bool Relocalizer::gatherTiles(Attempt& attempt) {
+  const Matrix6d& P = attempt.request.prior_covariance;
+  attempt.window_half = Eigen::Vector3d(config_.window_sigmas * std::sqrt(P(0, 0)), config_.window_sigmas * std::sqrt(P(1, 1)),
+                                        std::min(M_PI, config_.window_sigmas * std::sqrt(P(5, 5))));
+  const Eigen::Vector3d& half = attempt.window_half;
+  attempt.coarse = std::max(half.x(), half.y()) > config_.capture_m || half.z() > config_.capture_rad;
+  attempt.prior_xy_m = attempt.prior.translation().head<2>();
+  const Eigen::Vector2d& t0 = attempt.prior_xy_m;
+  const Eigen::Vector2d extent = (attempt.coarse ? Eigen::Vector2d(half.head<2>()) : Eigen::Vector2d::Zero().eval()) +
+                                 Eigen::Vector2d::Constant(attempt.counts.max_range_m + 1.0);
   tile_list_.clear();
   tiles_.tilesIn(t0 - extent, t0 + extent, tile_list_);
   tile_set_.assign(tile_list_);
   tile_set_.setSearchRadius(config_.search_radius_m);
-  result.tiles = tile_set_.tileCount();
+  attempt.result.tiles = tile_set_.tileCount();
   if (tile_set_.empty())
-    return finish(RelocalizationStatus::kNoMap, format("no map tile within %.0f m of the prior (%.1f, %.1f)", extent.maxCoeff(), t0.x(), t0.y()));
-  if (counts.band < config_.min_band_points)
-    return finish(RelocalizationStatus::kFailed,
-                  format("only %.0f of %.0f valid scan points lie in the map's height band %.2f..%.2f m at the prior's z %.2f m",
-                         static_cast<double>(counts.band), static_cast<double>(counts.valid),
-                         geometry.band_min_z_m - config_.scan.band_margin_m, geometry.band_max_z_m + config_.scan.band_margin_m,
-                         prior.translation().z()));
-  const Eigen::Matrix3d R0 = prior.linear(), R_level = levellingOf(R0);
-  const double yaw0 = yawOf(R0);
-  const auto& level_xy = selector_.levelXy();
+    return attempt.finish(RelocalizationStatus::kNoMap,
+                          format("no map tile within %.0f m of the prior (%.1f, %.1f)", extent.maxCoeff(), t0.x(), t0.y()));
+  return true;
+}
 
-  // The prior in the ICP's sensor-frame terms; it pulls towards the guess on the axes the coarse search did
-  // not decide (z, roll, pitch), scaled into the ICP's unweighted equations.
+// The height band: with too few scan points at the map's heights the prior's z (or tilt) is probably wrong,
+// and nothing else in the scan has a counterpart in the map.
+bool Relocalizer::checkBand(Attempt& attempt) const {
+  const ScanSelectionCounts& counts = attempt.counts;
+  const auto& geometry = tiles_.geometry();
+  if (counts.band < config_.min_band_points)
+    return attempt.finish(RelocalizationStatus::kFailed,
+                          format("only %.0f of %.0f valid scan points lie in the map's height band %.2f..%.2f m at the prior's z %.2f m",
+                                 static_cast<double>(counts.band), static_cast<double>(counts.valid),
+                                 geometry.band_min_z_m - config_.scan.band_margin_m, geometry.band_max_z_m + config_.scan.band_margin_m,
+                                 attempt.prior.translation().z()));
+  return true;
+}
+
+// The prior in the ICP's sensor-frame terms: it pulls towards the guess on the axes the coarse search does
+// not decide (z, roll, pitch), scaled into the ICP's unweighted equations; after a coarse search x, y and
+// yaw are held only weakly at its peak (hold_sigma_*), since the prior's sigma there is what was searched.
+void Relocalizer::weighPrior(Attempt& attempt) const {
+  const Eigen::Matrix3d R0 = attempt.prior.linear();
+  attempt.R_level = levellingOf(R0);
+  attempt.prior_yaw_rad = yawOf(R0);
   const Matrix6d A0 = sensorToMap(R0);
-  const Matrix6d prior_information = (A0.transpose() * P * A0).inverse();
-  std::array<double, 6> pull{};
+  attempt.prior_information = (A0.transpose() * attempt.request.prior_covariance * A0).inverse();
+  std::array<double, 6>& pull = attempt.pull;
   const double s2 = config_.residual_sigma_m * config_.residual_sigma_m;
-  for (int a = 0; a < 6; ++a) pull[static_cast<std::size_t>(a)] = s2 * prior_information(a, a);
-  if (coarse) {
+  for (int a = 0; a < 6; ++a) pull[static_cast<std::size_t>(a)] = s2 * attempt.prior_information(a, a);
+  if (attempt.coarse) {
     pull[0] = pull[1] = s2 / (config_.hold_sigma_m * config_.hold_sigma_m);
     pull[5] = s2 / (config_.hold_sigma_rad * config_.hold_sigma_rad);
   }
-  const auto guessAt = [&](const Eigen::Vector3d& peak) {
-    Eigen::Isometry3d guess = prior;
-    guess.linear() = Eigen::AngleAxisd(peak.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_level;
-    guess.translation() = Eigen::Vector3d(peak.x(), peak.y(), prior.translation().z());
-    return guess;
-  };
-  const auto apart = [&](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double limit_m, double limit_rad) {
-    const double turn = std::abs(std::remainder(yawOf(a.linear()) - yawOf(b.linear()), 2.0 * M_PI));
-    return (a.translation().head<2>() - b.translation().head<2>()).norm() > limit_m || turn > limit_rad;
-  };
+  const std::size_t fine = attempt.counts.fine;
+  attempt.valley_per_point =
+      static_cast<double>(fine) / static_cast<double>(std::max<std::size_t>(1, std::min(fine, config_.profile_points)));
+}
 
-  Refined best;
-  Eigen::Isometry3d guess = prior;
-  double fine_ms = 0.0;
-  // The valley profile of a refined answer, scaled from its subset of points to the whole fine set.
-  const double per_point = static_cast<double>(counts.fine) / static_cast<double>(std::max<std::size_t>(1, std::min(counts.fine, config_.profile_points)));
-  const auto alongWeakest = [&](Refined& refined) {
-    const ValleyProfile& profile = alongValley(refined, pull);
-    return std::array<double, 4>{profile.evidence * per_point, profile.second_gap * per_point, profile.best_offset_m,
-                                 profile.second_offset_m - profile.best_offset_m};
-  };
-  std::array<double, 4> valley{};
+// Coarse search: branch and bound over x, y, yaw within the window. A best peak that overlaps the map too
+// little says the scan is not where the map is (no_map), whatever the fine stage would make of it.
+bool Relocalizer::searchCoarse(Attempt& attempt) {
+  RelocalizationResult& result = attempt.result;
+  result.coarse_used = true;
+  const auto stage = Clock::now();
+  const CoarseWindow window{Eigen::Vector3d(attempt.prior_xy_m.x(), attempt.prior_xy_m.y(), attempt.prior_yaw_rad), attempt.window_half};
+  attempt.peak = coarse_.search(selector_.levelXy(), window, tile_set_);
+  const CoarsePeak& peak = attempt.peak;
+  result.timings.coarse_ms += msSince(stage);
+  result.coarse_points = coarse_.stats().points;
+  result.coarse_score = peak.score;
+  result.coarse_peak = peak.pose;
+  if (!peak.found || peak.score < config_.min_overlap)
+    return attempt.finish(RelocalizationStatus::kNoMap,
+                          format("the scan overlaps the map too little within %.1f m / %.1f deg of the prior (best score %.2f < %.2f)",
+                                 window.half_width.head<2>().maxCoeff(), window.half_width.z() / kDeg, peak.score, config_.min_overlap));
+  return true;
+}
 
-  if (coarse) {
-    result.coarse_used = true;
-    auto stage = Clock::now();
-    const CoarsePeak peak = coarse_.search(level_xy, CoarseWindow{Eigen::Vector3d(t0.x(), t0.y(), yaw0), half}, tile_set_);
+// Without a coarse search the overlap is measured at the prior alone, against the same floor.
+bool Relocalizer::scoreAtPrior(Attempt& attempt) const {
+  RelocalizationResult& result = attempt.result;
+  const auto stage = Clock::now();
+  const Eigen::Vector3d prior_pose(attempt.prior_xy_m.x(), attempt.prior_xy_m.y(), attempt.prior_yaw_rad);
+  result.coarse_score = CoarseMatcher::scoreAt(selector_.levelXy(), prior_pose, tile_set_);
+  result.timings.coarse_ms = msSince(stage);
+  if (result.coarse_score < config_.min_overlap)
+    return attempt.finish(RelocalizationStatus::kNoMap, format("the scan overlaps the map too little at the prior (score %.2f < %.2f)",
+                                                               result.coarse_score, config_.min_overlap));
+  return true;
+}
+
+// Fine registration from `T_start` (the coarse peak or the prior): the two-pass ICP, then the valley profile
+// along its weakest direction, whose minimum is the answer there (the ICP alone hardly moves along a wall).
+Relocalizer::FineMatch Relocalizer::registerFine(Attempt& attempt, const Eigen::Isometry3d& T_start) {
+  const auto stage = Clock::now();
+  FineMatch match = refine(T_start, attempt.pull);
+  const ValleyProfile& profile = alongValley(match, attempt.pull);
+  match.valley.evidence = profile.evidence * attempt.valley_per_point;
+  match.valley.second_gap = profile.second_gap * attempt.valley_per_point;
+  match.valley.shift_m = profile.best_offset_m;
+  match.valley.second_distance_m = profile.second_offset_m - profile.best_offset_m;
+  attempt.result.timings.fine_ms += msSince(stage);
+  return match;
+}
+
+// Distinct peaks scoring nearly as high as the best, refined the same way: each is the same solution, a
+// clearly better one (the coarse peak misled: it replaces the answer) or a second solution that explains the
+// scan as well (ambiguous: failed). A coarse score alone cannot tell: along a wall the scores are flat.
+bool Relocalizer::checkDistinctPeaks(Attempt& attempt) {
+  RelocalizationResult& result = attempt.result;
+  const CoarsePeak& peak = attempt.peak;
+  std::vector<Eigen::Vector3d> excluded{peak.pose};
+  for (std::size_t check = 0; check < config_.max_peak_checks; ++check) {
+    const auto stage = Clock::now();
+    const CoarsePeak other = coarse_.distinctPeak(excluded, config_.ambiguity_ratio * peak.score, tile_set_);
     result.timings.coarse_ms += msSince(stage);
-    result.coarse_points = coarse_.stats().points;
-    result.coarse_score = peak.score;
-    result.coarse_peak = peak.pose;
-    if (!peak.found || peak.score < config_.min_overlap)
-      return finish(RelocalizationStatus::kNoMap,
-                    format("the scan overlaps the map too little within %.1f m / %.1f deg of the prior (best score %.2f < %.2f)",
-                           half.head<2>().maxCoeff(), half.z() / kDeg, peak.score, config_.min_overlap));
-    stage = Clock::now();
-    guess = guessAt(peak.pose);
-    best = refine(guess, pull);
-    valley = alongWeakest(best);
-    fine_ms += msSince(stage);
-    // Distinct peaks nearly as high: refined, they are either the same solution or a second one.
-    std::vector<Eigen::Vector3d> excluded{peak.pose};
-    for (std::size_t check = 0; check < config_.max_peak_checks; ++check) {
-      stage = Clock::now();
-      const CoarsePeak other = coarse_.distinctPeak(excluded, config_.ambiguity_ratio * peak.score, tile_set_);
-      result.timings.coarse_ms += msSince(stage);
-      if (!other.found) break;
-      excluded.push_back(other.pose);
-      if (other.score / peak.score > result.second_peak_ratio) {
-        result.second_peak_ratio = other.score / peak.score;
-        result.second_peak = other.pose;
-      }
-      // A peak on the stretch the valley profile has already covered is that profile's business.
-      const Eigen::Vector3d offset = best.T_map_sensor.inverse() * Eigen::Vector3d(other.pose.x(), other.pose.y(), best.T_map_sensor.translation().z());
-      const Eigen::Vector3d weak = weakestDirection(best).head<3>().normalized();
-      const double along = offset.dot(weak), across = (offset - along * weak).head<2>().norm();
-      const double turn = std::abs(std::remainder(other.pose.z() - yawOf(best.T_map_sensor.linear()), 2.0 * M_PI));
-      if (std::abs(along) <= config_.valley.half_steps * config_.valley.step_m && across <= config_.same_solution_m &&
-          turn <= config_.same_solution_rad)
-        continue;
-      stage = Clock::now();
-      const Eigen::Isometry3d other_guess = guessAt(other.pose);
-      Refined alternative = refine(other_guess, pull);
-      const std::array<double, 4> alternative_valley = alongWeakest(alternative);
-      fine_ms += msSince(stage);
-      if (!apart(alternative.T_map_sensor, best.T_map_sensor, config_.same_solution_m, config_.same_solution_rad)) continue;
-      const double a = alternative.evaluation.cost, b = best.evaluation.cost;
-      if (a < b + config_.ambiguity_margin && b < a + config_.ambiguity_margin) {
-        const Eigen::Vector3d d = (alternative.T_map_sensor.translation() - best.T_map_sensor.translation());
-        result.timings.fine_ms = fine_ms;
-        result.T_map_sensor = best.T_map_sensor;
-        return finish(RelocalizationStatus::kFailed,
-                      format("ambiguous: a second solution %.1f m / %.1f deg away explains the scan as well (cost %.1f vs %.1f; "
-                             "coarse scores %.2f of the best)",
-                             d.head<2>().norm(),
-                             std::abs(std::remainder(yawOf(alternative.T_map_sensor.linear()) - yawOf(best.T_map_sensor.linear()), 2 * M_PI)) / kDeg,
-                             a, b, other.score / peak.score));
-      }
-      if (a < b) best = alternative, guess = other_guess, valley = alternative_valley;  // clearly better: the coarse peak misled
+    if (!other.found) break;
+    excluded.push_back(other.pose);
+    if (other.score / peak.score > result.second_peak_ratio) {
+      result.second_peak_ratio = other.score / peak.score;
+      result.second_peak = other.pose;
     }
-  } else {
-    auto stage = Clock::now();
-    result.coarse_score = CoarseMatcher::scoreAt(level_xy, Eigen::Vector3d(t0.x(), t0.y(), yaw0), tile_set_);
-    result.timings.coarse_ms = msSince(stage);
-    if (result.coarse_score < config_.min_overlap)
-      return finish(RelocalizationStatus::kNoMap, format("the scan overlaps the map too little at the prior (score %.2f < %.2f)",
-                                                         result.coarse_score, config_.min_overlap));
-    stage = Clock::now();
-    best = refine(prior, pull);
-    valley = alongWeakest(best);
-    fine_ms += msSince(stage);
+    if (onProfiledStretch(attempt.best, other.pose)) continue;
+    const FineMatch alternative = registerFine(attempt, attempt.guessAt(other.pose));
+    if (!apart(alternative.T_map_sensor, attempt.best.T_map_sensor, config_.same_solution_m, config_.same_solution_rad)) continue;
+    const double cost = alternative.evaluation.cost, best_cost = attempt.best.evaluation.cost;
+    if (cost < best_cost + config_.ambiguity_margin && best_cost < cost + config_.ambiguity_margin)
+      return refuseSecondSolution(attempt, alternative, other.score / peak.score);
+    if (cost < best_cost) attempt.best = alternative;
   }
-  result.evidence = valley[0];
-  result.valley_second_gap = valley[1];
-  result.profile_shift_m = valley[2];
+  return true;
+}
 
-  if (coarse) {
+// A peak on the stretch the valley profile of `best` has already covered (along its weakest direction, and
+// within one solution across it and in yaw) is that profile's business, not a second solution.
+bool Relocalizer::onProfiledStretch(const FineMatch& best, const Eigen::Vector3d& peak_pose) const {
+  const Eigen::Isometry3d& T = best.T_map_sensor;
+  const Eigen::Vector3d offset = T.inverse() * Eigen::Vector3d(peak_pose.x(), peak_pose.y(), T.translation().z());
+  const Eigen::Vector3d weak = weakestDirection(best).head<3>().normalized();
+  const double along = offset.dot(weak), across = (offset - along * weak).head<2>().norm();
+  const double turn = std::abs(std::remainder(peak_pose.z() - yawOf(T.linear()), 2.0 * M_PI));
+  return std::abs(along) <= config_.valley.half_steps * config_.valley.step_m && across <= config_.same_solution_m &&
+         turn <= config_.same_solution_rad;
+}
+
+bool Relocalizer::refuseSecondSolution(Attempt& attempt, const FineMatch& alternative, double peak_ratio) const {
+  const FineMatch& best = attempt.best;
+  const Eigen::Vector3d d = (alternative.T_map_sensor.translation() - best.T_map_sensor.translation());
+  const double turn_rad = std::abs(std::remainder(yawOf(alternative.T_map_sensor.linear()) - yawOf(best.T_map_sensor.linear()), 2 * M_PI));
+  attempt.result.T_map_sensor = best.T_map_sensor;
+  return attempt.finish(RelocalizationStatus::kFailed,
+                        format("ambiguous: a second solution %.1f m / %.1f deg away explains the scan as well (cost %.1f vs %.1f; "
+                               "coarse scores %.2f of the best)",
+                               d.head<2>().norm(), turn_rad / kDeg, alternative.evaluation.cost, best.evaluation.cost, peak_ratio));
+}
+
+// The answer's figures: pose, fit, valley readings and covariance: the inliers' information at their
+// residual scale, restricted to the directions the scan constrains, plus the prior's.
+void Relocalizer::reportMatch(Attempt& attempt) const {
+  RelocalizationResult& result = attempt.result;
+  const FineMatch& best = attempt.best;
+  result.evidence = best.valley.evidence;
+  result.valley_second_gap = best.valley.second_gap;
+  result.profile_shift_m = best.valley.shift_m;
+  if (attempt.coarse) {
     result.coarse_yaw_steps = coarse_.stats().yaw_steps;
     result.coarse_nodes = coarse_.stats().nodes_scored;
   }
   const Evaluation& e = best.evaluation;
-  const Eigen::Isometry3d& T = best.T_map_sensor;
-  result.timings.fine_ms = fine_ms;
   result.icp_iterations = best.iterations;
-  result.T_map_sensor = T;
+  result.T_map_sensor = best.T_map_sensor;
   result.fitness_m = e.fitness_m;
   result.cost = e.cost;
   result.inliers = e.inliers;
-  result.inlier_ratio = counts.fine ? static_cast<double>(e.inliers) / static_cast<double>(counts.fine) : 0.0;
+  result.inlier_ratio = attempt.counts.fine ? static_cast<double>(e.inliers) / static_cast<double>(attempt.counts.fine) : 0.0;
   result.degenerate = e.degeneracy.axis_degenerate;
-  // Covariance: the inliers' information at their residual scale, restricted to the directions the scan
-  // constrains, plus the prior's.
   const double sigma = std::max(e.fitness_m, 0.01);
   const Matrix6d& keep = e.degeneracy.projection;
-  const Matrix6d information = keep.transpose() * e.information * keep / (sigma * sigma) + prior_information;
-  const Matrix6d A = sensorToMap(T.linear());
+  const Matrix6d information = keep.transpose() * e.information * keep / (sigma * sigma) + attempt.prior_information;
+  const Matrix6d A = sensorToMap(best.T_map_sensor.linear());
   result.covariance = A * information.inverse() * A.transpose();
   result.covariance = 0.5 * (result.covariance + result.covariance.transpose());
+}
 
-  // The fine stage may move far along the weakest direction (a coarse peak on a revetment is placed badly
-  // along it; the valley profile is there to find the minimum), not across it.
-  {
-    const Eigen::Vector3d moved = guess.inverse() * T.translation();
-    const Eigen::Vector3d weak = weakestDirection(best).head<3>().normalized();
-    const double along = std::abs(moved.dot(weak)), across = (moved - moved.dot(weak) * weak).head<2>().norm();
-    const double turn = std::abs(std::remainder(yawOf(T.linear()) - yawOf(guess.linear()), 2.0 * M_PI));
-    if (across > config_.max_fine_shift_m || along > config_.max_fine_slide_m || turn > config_.max_fine_turn_rad)
-      return finish(RelocalizationStatus::kFailed,
-                    format("unstable: the fine stage moved %.2f m across and %.2f m along the weakest direction and %.2f deg from "
-                           "its start (limits %.2f m, %.2f m)",
-                           across, along, turn / kDeg, config_.max_fine_shift_m, config_.max_fine_slide_m));
-  }
-  if (result.inlier_ratio < config_.min_inlier_ratio || e.fitness_m > config_.max_fitness_m)
-    return finish(RelocalizationStatus::kFailed,
-                  format("poor match: inlier ratio %.2f (min %.2f), fitness %.3f m (max %.3f) within %.2f m", result.inlier_ratio,
-                         config_.min_inlier_ratio, e.fitness_m, config_.max_fitness_m, config_.inlier_distance_m));
-  const Eigen::Vector3d weak = T.linear() * weakestDirection(best).head<3>();
+// Verdict: the checks on the answer in the order of docs/relocalization.md (the first failing one decides),
+// then ok.
+bool Relocalizer::judgeMatch(Attempt& attempt) const {
+  if (!checkStability(attempt) || !checkFit(attempt) || !checkValley(attempt) || !checkPosteriorSigma(attempt)) return false;
+  const RelocalizationResult& result = attempt.result;
+  return attempt.finish(RelocalizationStatus::kOk,
+                        format("matched: score %.2f, second peak %.2f, inlier ratio %.2f, fitness %.3f m, evidence %.1f", result.coarse_score,
+                               result.second_peak_ratio, result.inlier_ratio, result.fitness_m, result.evidence));
+}
+
+// The fine stage may move far along the weakest direction (a coarse peak on a revetment is placed badly
+// along it; the valley profile is there to find the minimum), not across it: that is an unstable match.
+bool Relocalizer::checkStability(Attempt& attempt) const {
+  const Eigen::Isometry3d& T = attempt.best.T_map_sensor;
+  const Eigen::Isometry3d& guess = attempt.best.T_start;
+  const Eigen::Vector3d moved = guess.inverse() * T.translation();
+  const Eigen::Vector3d weak = weakestDirection(attempt.best).head<3>().normalized();
+  const double along = std::abs(moved.dot(weak)), across = (moved - moved.dot(weak) * weak).head<2>().norm();
+  const double turn = std::abs(std::remainder(yawOf(T.linear()) - yawOf(guess.linear()), 2.0 * M_PI));
+  if (across > config_.max_fine_shift_m || along > config_.max_fine_slide_m || turn > config_.max_fine_turn_rad)
+    return attempt.finish(RelocalizationStatus::kFailed,
+                          format("unstable: the fine stage moved %.2f m across and %.2f m along the weakest direction and %.2f deg from "
+                                 "its start (limits %.2f m, %.2f m)",
+                                 across, along, turn / kDeg, config_.max_fine_shift_m, config_.max_fine_slide_m));
+  return true;
+}
+
+// Too few inliers or too large residuals at the answer: the scan matched a place that only resembles it.
+bool Relocalizer::checkFit(Attempt& attempt) const {
+  const RelocalizationResult& result = attempt.result;
+  if (result.inlier_ratio < config_.min_inlier_ratio || result.fitness_m > config_.max_fitness_m)
+    return attempt.finish(RelocalizationStatus::kFailed,
+                          format("poor match: inlier ratio %.2f (min %.2f), fitness %.3f m (max %.3f) within %.2f m", result.inlier_ratio,
+                                 config_.min_inlier_ratio, result.fitness_m, config_.max_fitness_m, config_.inlier_distance_m));
+  return true;
+}
+
+// The valley along the weakest direction: too flat, the direction is undetermined (degenerate); a second
+// minimum nearly as low, it is ambiguous (failed). Flatness is checked first: in a flat valley a "second
+// minimum" is noise, and the answer is still right across it.
+bool Relocalizer::checkValley(Attempt& attempt) const {
+  RelocalizationResult& result = attempt.result;
+  const Eigen::Vector3d weak = attempt.best.T_map_sensor.linear() * weakestDirection(attempt.best).head<3>();
   if (result.evidence < config_.min_evidence) {
-    // Checked before ambiguity: in a flat valley a "second minimum" is noise, and the answer is still right
-    // across it. The valley is flat along `weak` although the normal equations may still look confident
-    // there: the answer must carry no information along it, or a boat would take the along-bank position
-    // for a measurement.
-    result.covariance.topLeftCorner<3, 3>() += config_.undetermined_sigma_m * config_.undetermined_sigma_m * weak.normalized() * weak.normalized().transpose();
-    return finish(RelocalizationStatus::kDegenerate,
-                  format("degenerate: along (%.2f, %.2f) of the map the cost rises by only %.1f points' worth within %.2f m "
-                         "(min %.1f): the scan does not fix that direction",
-                         weak.x(), weak.y(), result.evidence, config_.valley.evidence_offset_m, config_.min_evidence));
+    // The valley is flat along `weak` although the normal equations may still look confident there: the
+    // answer must carry no information along it, or a boat would take the along-bank position for a
+    // measurement.
+    result.covariance.topLeftCorner<3, 3>() +=
+        config_.undetermined_sigma_m * config_.undetermined_sigma_m * weak.normalized() * weak.normalized().transpose();
+    return attempt.finish(RelocalizationStatus::kDegenerate,
+                          format("degenerate: along (%.2f, %.2f) of the map the cost rises by only %.1f points' worth within %.2f m "
+                                 "(min %.1f): the scan does not fix that direction",
+                                 weak.x(), weak.y(), result.evidence, config_.valley.evidence_offset_m, config_.min_evidence));
   }
   if (result.valley_second_gap < config_.ambiguity_margin)
-    return finish(RelocalizationStatus::kFailed,
-                  format("ambiguous: along (%.2f, %.2f) of the map a second minimum %.2f m from the answer costs only %.1f points' worth "
-                         "more (min %.1f)",
-                         weak.x(), weak.y(), std::abs(valley[3]), result.valley_second_gap, config_.ambiguity_margin));
+    return attempt.finish(RelocalizationStatus::kFailed,
+                          format("ambiguous: along (%.2f, %.2f) of the map a second minimum %.2f m from the answer costs only %.1f points' worth "
+                                 "more (min %.1f)",
+                                 weak.x(), weak.y(), std::abs(attempt.best.valley.second_distance_m), result.valley_second_gap,
+                                 config_.ambiguity_margin));
+  return true;
+}
+
+// A posterior sigma beyond max_sigma: an axis neither the scan nor the prior pins (degenerate).
+bool Relocalizer::checkPosteriorSigma(Attempt& attempt) const {
+  const RelocalizationResult& result = attempt.result;
   std::string wide;
   for (int a = 0; a < 6; ++a) {
     const double s = std::sqrt(result.covariance(a, a)), limit = config_.max_sigma[static_cast<std::size_t>(a)];
@@ -397,16 +532,12 @@ RelocalizationResult Relocalizer::relocalize(const RelocalizationRequest& reques
       wide += std::string(wide.empty() ? "" : ", ") + kAxisNames[a] +
               (a < 3 ? format(" %.3f m (max %.3f)", s, limit) : format(" %.2f deg (max %.2f)", s / kDeg, limit / kDeg));
   }
-  if (!wide.empty()) {
-    std::string axes;
-    for (int a = 0; a < 6; ++a)
-      if (result.degenerate[static_cast<std::size_t>(a)]) axes += std::string(axes.empty() ? "" : " ") + kAxisNames[a];
-    return finish(RelocalizationStatus::kDegenerate, "degenerate: posterior sigma " + wide + "; the scan cannot see sensor axes " +
-                                                         (axes.empty() ? std::string("(none)") : axes));
-  }
-  return finish(RelocalizationStatus::kOk, format("matched: score %.2f, second peak %.2f, inlier ratio %.2f, fitness %.3f m, evidence %.1f",
-                                                  result.coarse_score, result.second_peak_ratio, result.inlier_ratio, e.fitness_m,
-                                                  result.evidence));
+  if (wide.empty()) return true;
+  std::string axes;
+  for (int a = 0; a < 6; ++a)
+    if (result.degenerate[static_cast<std::size_t>(a)]) axes += std::string(axes.empty() ? "" : " ") + kAxisNames[a];
+  return attempt.finish(RelocalizationStatus::kDegenerate, "degenerate: posterior sigma " + wide + "; the scan cannot see sensor axes " +
+                                                               (axes.empty() ? std::string("(none)") : axes));
 }
 
 }  // namespace rivermap::relocalization

@@ -1,30 +1,38 @@
 #pragma once
-// Relocalization of one downsampled scan against the base map (docs/relocalization.md):
-//  1. scan selection: valid points within range whose map height at the prior lies in the map's band;
-//  2. coarse search when the prior is poorer than the fine stage's capture range: branch and bound over
-//     x, y, yaw within window_sigmas of the prior; no_map when the best peak overlaps the map too little;
-//  3. fine registration: LMedS point-to-plane ICP over the tiles' point indices, from the best peak;
+// Relocalization of one downsampled scan against the base map (docs/relocalization.md), in stages that hand
+// each other one Attempt (relocalizer.cpp):
+//  1. checks and band (checkRequest, gatherTiles, checkBand): a rigid prior and a valid covariance; scan
+//     selection: valid points within range whose map height at the prior lies in the map's band; the tiles
+//     around the window; too few band points: failed;
+//  2. coarse search (searchCoarse) when the prior is poorer than the fine stage's capture range: branch and
+//     bound over x, y, yaw within window_sigmas of the prior (else scoreAtPrior); no_map when the best peak
+//     overlaps the map too little;
+//  3. fine registration (registerFine): LMedS point-to-plane ICP over the tiles' point indices, from the best
+//     peak, with the prior's pull (weighPrior);
 //  4. the weakest direction of x, y, yaw (along a revetment): the robust cost is profiled along it with the
 //     other axes re-optimized (ValleyProfiler); its minimum is the answer along that direction, which the
 //     ICP alone reaches only from a few cm; a profile that hardly rises beside its minimum means the
 //     direction is not determined (degenerate), a second minimum nearly as low that it is ambiguous;
-//  5. ambiguity: distinct peaks scoring nearly as high are refined too; one that ends elsewhere with nearly
-//     as low a cost makes the match ambiguous (failed), one that ends at the same pose is the same peak;
-//  6. the final evaluation at the matched pose: inliers, fitness, information, degeneracy, covariance
-//     (directions the scan cannot see carry only the prior's information); a poor match is failed, a
-//     posterior sigma beyond max_sigma degenerate.
-// One Relocalizer per thread (it reuses buffers); the tiles it reads are shared and immutable.
+//  5. ambiguity (checkDistinctPeaks): distinct peaks scoring nearly as high are refined too; one that ends
+//     elsewhere with nearly as low a cost makes the match ambiguous (failed), one that ends at the same pose
+//     is the same peak;
+//  6. verdict (reportMatch, judgeMatch): inliers, fitness, information, degeneracy, covariance at the matched
+//     pose (directions the scan cannot see carry only the prior's information); an unstable or poor match is
+//     failed, a flat valley or a posterior sigma beyond max_sigma degenerate.
+// One Relocalizer per thread (it reuses buffers); the tiles it reads are shared and immutable. It is one
+// RelocalizationMethod: another plugs in beside it through that interface.
 #include <array>
 #include <memory>
 #include <vector>
 
 #include "server/relocalization/coarse_matcher.hpp"
 #include "server/relocalization/match_cost.hpp"
-#include "server/relocalization/valley_profile.hpp"
+#include "server/relocalization/relocalization_method.hpp"
 #include "server/relocalization/relocalization_types.hpp"
 #include "server/relocalization/scan_selection.hpp"
 #include "server/relocalization/tile_set.hpp"
 #include "server/relocalization/tile_source.hpp"
+#include "server/relocalization/valley_profile.hpp"
 #include "shared/registration/lmeds_icp.hpp"
 
 namespace rivermap::relocalization {
@@ -79,13 +87,14 @@ struct RelocalizerConfig {
   std::array<double, 6> max_sigma{0.05, 0.05, 0.10, 0.0087, 0.0087, 0.0035};
 };
 
-class Relocalizer {
+class Relocalizer final : public RelocalizationMethod {
  public:
   Relocalizer(TileSource& tiles, const RelocalizerConfig& config);
 
+  const char* name() const override { return "rivermap"; }
   /// Never throws for bad scans or priors (they come back failed with a reason); a corrupt tile's InputError
   /// from the tile source propagates.
-  RelocalizationResult relocalize(const RelocalizationRequest& request);
+  RelocalizationResult relocalize(const RelocalizationRequest& request) override;
 
   const RelocalizerConfig& config() const { return config_; }
   /// The points of the last request (valid, band, fine), e.g. to run another method on the same ones.
@@ -93,13 +102,35 @@ class Relocalizer {
 
  private:
   struct Evaluation;
-  struct Refined;
+  struct FineMatch;
+  struct Attempt;
+
+  // The stages of relocalize(), in order (docs/relocalization.md, "Method"). Those that can decide the status
+  // (Attempt::finish) return false when they did, and the later stages do not run.
+  bool checkRequest(Attempt& attempt);
+  bool gatherTiles(Attempt& attempt);
+  bool checkBand(Attempt& attempt) const;
+  void weighPrior(Attempt& attempt) const;
+  bool searchCoarse(Attempt& attempt);
+  bool scoreAtPrior(Attempt& attempt) const;
+  FineMatch registerFine(Attempt& attempt, const Eigen::Isometry3d& T_start);
+  bool checkDistinctPeaks(Attempt& attempt);
+  void reportMatch(Attempt& attempt) const;
+  bool judgeMatch(Attempt& attempt) const;
+
+  // Parts of the stages.
   Evaluation evaluate(const Eigen::Isometry3d& T_map_sensor) const;
   /// ICP from `guess`: the wide stage (when `wide`), then `iterations` of the tight one (0: icp's own).
-  Refined refine(const Eigen::Isometry3d& guess, const std::array<double, 6>& prior_information, bool wide = true, int iterations = 0);
-  Eigen::Matrix<double, 6, 1> weakestDirection(const Refined& refined) const;
-  /// Moves `refined` to the valley profile's minimum; returns the profile.
-  const ValleyProfile& alongValley(Refined& refined, const std::array<double, 6>& pull);
+  FineMatch refine(const Eigen::Isometry3d& guess, const std::array<double, 6>& prior_information, bool wide = true, int iterations = 0);
+  Eigen::Matrix<double, 6, 1> weakestDirection(const FineMatch& match) const;
+  /// Moves `match` to the valley profile's minimum; returns the profile.
+  const ValleyProfile& alongValley(FineMatch& match, const std::array<double, 6>& pull);
+  bool onProfiledStretch(const FineMatch& best, const Eigen::Vector3d& peak_pose) const;
+  bool refuseSecondSolution(Attempt& attempt, const FineMatch& alternative, double peak_ratio) const;
+  bool checkStability(Attempt& attempt) const;
+  bool checkFit(Attempt& attempt) const;
+  bool checkValley(Attempt& attempt) const;
+  bool checkPosteriorSigma(Attempt& attempt) const;
 
   TileSource& tiles_;
   RelocalizerConfig config_;

@@ -1,6 +1,7 @@
 // The relocalizer on the synthetic river (truth known by construction): recovery from priors of both
 // classes, refusal in a monotonous corridor, no_map away from the tiles, and bad input (empty scans, NaN
-// points, a prior without a usable covariance or at the wrong height).
+// points, a prior without a usable covariance or at the wrong height); the same answers through the
+// RelocalizationMethod interface.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -10,6 +11,7 @@
 #include <random>
 
 #include "server/relocalization/in_memory_tiles.hpp"
+#include "server/relocalization/relocalization_method.hpp"
 #include "server/relocalization/relocalizer.hpp"
 #include "tests/relocalization/synthetic_river.hpp"
 #include "tests/support/synthetic_scene.hpp"
@@ -119,6 +121,30 @@ TEST_F(relocalization_synthetic, AGoodPriorGoesStraightToTheFineStage) {
   EXPECT_EQ(result.status, RelocalizationStatus::kOk) << result.reason;
   EXPECT_FALSE(result.coarse_used);
   EXPECT_LT((result.T_map_sensor.translation() - truth.translation()).head<2>().norm(), 0.03);
+}
+
+// Through the RelocalizationMethod interface the Relocalizer answers as when called directly, to the bit, and
+// a Relocalizer that has served other requests before (reused buffers) answers the same again.
+TEST_F(relocalization_synthetic, TheInterfaceAndReusedBuffersChangeNothing) {
+  Relocalizer direct(*tiles_, RelocalizerConfig{}), used(*tiles_, RelocalizerConfig{});
+  RelocalizationMethod& method = used;
+  EXPECT_STREQ(method.name(), "rivermap");
+  const Eigen::Isometry3d truth = test::pose(60.0, 23.0, 2.0, 0.4 * kDeg, -0.3 * kDeg, 184.0 * kDeg);
+  std::mt19937 rng(5);
+  const RelocalizationRequest other = request(*river_, truth, perturbed(truth, 10.0, 30.0 * kDeg, rng), covariance(3.3, 10.0 * kDeg), 3);
+  const RelocalizationRequest asked = request(*river_, truth, perturbed(truth, 2.0, 10.0 * kDeg, rng), covariance(0.67, 3.3 * kDeg), 4);
+  method.relocalize(other);
+  const RelocalizationResult a = direct.relocalize(asked), b = method.relocalize(asked);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_TRUE(a.T_map_sensor.matrix() == b.T_map_sensor.matrix());
+  EXPECT_TRUE(a.covariance == b.covariance);
+  EXPECT_EQ(a.fitness_m, b.fitness_m);
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.evidence, b.evidence);
+  EXPECT_EQ(a.inliers, b.inliers);
+  EXPECT_EQ(a.icp_iterations, b.icp_iterations);
+  EXPECT_EQ(a.coarse_nodes, b.coarse_nodes);
 }
 
 // Bare walls: the along-bank position is not in the scan. Never ok (with a pose that would be wrong).

@@ -96,7 +96,7 @@ class ShoreServer {
   SenderPartitions upload_senders_, tile_request_senders_;
   UploadThrottle throttle_;  ///< used by the DDS thread only
   dds_entity_t waitset_ = 0;
-  std::vector<std::unique_ptr<relocalization::Relocalizer>> relocalizers_;  ///< one per worker
+  std::vector<std::unique_ptr<relocalization::RelocalizationMethod>> relocalizers_;  ///< one per worker (not thread-safe)
   LatencyWindow latency_;
   double started_s_ = 0.0;
 

@@ -21,19 +21,22 @@ void waitForReader(dds_entity_t writer, double wait_s) {
 }  // namespace
 
 dds_entity_t BoatWriters::writerFor(dds::Topic topic, const std::string& boat_id) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto key = std::make_pair(boat_id, topic);
-  const auto found = writers_.find(key);
-  if (found != writers_.end()) return found->second;
-  if (boats_.count(boat_id) == 0 && boats_.size() >= kMaxBoats) return 0;
   dds_entity_t writer = 0;
-  try {
-    writer = participant_.createWriter(topic, dds::boatPartition(boat_id));
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "rivermap-server: no writer for boat %s: %s\n", boat_id.c_str(), error.what());
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto key = std::make_pair(boat_id, topic);
+    const auto found = writers_.find(key);
+    if (found != writers_.end()) return found->second;
+    if (boats_.count(boat_id) == 0 && boats_.size() >= kMaxBoats) return 0;
+    try {
+      writer = participant_.createWriter(topic, dds::boatPartition(boat_id));
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "rivermap-server: no writer for boat %s: %s\n", boat_id.c_str(), error.what());
+    }
+    writers_.emplace(key, writer);  // also a failure: it is not retried for every sample
+    ++boats_[boat_id];
   }
-  writers_.emplace(key, writer);  // also a failure: it is not retried for every sample
-  ++boats_[boat_id];
+  // Outside the lock: a boat whose reader is slow to match (a long link, a handshake) holds up no other boat.
   if (writer > 0) waitForReader(writer, kMatchWait_s);
   return writer;
 }

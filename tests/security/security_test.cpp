@@ -136,8 +136,9 @@ class SecureFleet : public test::TempDirTest {
 
 using security_fleet = SecureFleet;  // suites are named security_*
 
-// Measured: the enrolled boat is answered from about 1.5 s after it starts (the handshake and discovery), 12-14
-// of its 16 uploads; gated at 5 so that a slow machine passes and a refused boat does not.
+// Measured by hand (security_peer against a server already running): 15 of 16 uploads answered. Here the server
+// starts with the peers, so fewer are; the count was not recorded. Gated at 5: the gate tells answered from
+// refused (0), not fast from slow.
 constexpr int kEnoughAnswers = 5;
 const std::string kSailFor = "8";
 
@@ -251,7 +252,8 @@ TEST_F(security_fleet, AFloodingBoatIsThrottledAndTheOthersAreAnswered) {
   EXPECT_LE(count(flooder, "throttle_notices"), 10);
   for (const auto* boat : {&one, &two}) {
     EXPECT_EQ(count(*boat, "throttle_notices"), 0) << "a boat at its rate was throttled";
-    // Every upload answered, but those sent before discovery matched the boat with the server (about 1 s).
+    // Every upload answered but at most two (measured by hand: 7 of 8; the one missing is probably the first, sent
+    // before discovery matched the boat with the server, which was not checked).
     EXPECT_GE(count(*boat, "answered"), count(*boat, "sent") - 2) << peerLog("boat-1") << peerLog("boat-2") << serverLog();
   }
   server_->signal(SIGTERM);

@@ -10,6 +10,7 @@
 
 #include "server/map_store/tile_likelihood_grid.hpp"
 #include "server/map_store/tile_point_index.hpp"
+#include "shared/map/map_manifest.hpp"
 #include "shared/map/tile_id.hpp"
 
 namespace rivermap::map_store {
@@ -27,12 +28,18 @@ struct MapTileGeometry {
   double band_max_z_m = 0.0;   ///< map.json band.map_z_max_m
 };
 
+/// The geometry map.json gives (tile size, the band's absolute heights).
+MapTileGeometry tileGeometryOf(const map::MapManifest& manifest);
+
 class MapTile {
  public:
   /// Builds the search structures from the tile's points (map frame, as map::readTilePoints returns them).
   /// Points outside the tile's square are kept (the index is global) but should not occur.
   MapTile(map::TileId id, const std::vector<Eigen::Vector3f>& points_map, const MapTileGeometry& geometry,
           const MapTileConfig& config);
+  /// A tile from stored search structures (tile_search_file); `load_s` is what reading them took.
+  MapTile(map::TileId id, const MapTileGeometry& geometry, std::size_t input_points, TilePointIndex points, TileLikelihoodGrid grid,
+          double load_s);
 
   map::TileId id() const { return id_; }
   const MapTileGeometry& geometry() const { return geometry_; }
@@ -40,7 +47,7 @@ class MapTile {
   std::size_t inputPoints() const { return input_points_; }  ///< points given to the constructor
   const TilePointIndex& points() const { return points_; }
   const TileLikelihoodGrid& grid() const { return grid_; }
-  double buildSeconds() const { return build_s_; }           ///< time the constructor took
+  double buildSeconds() const { return build_s_; }           ///< time the constructor took (or the stored structures' read)
   std::size_t memoryBytes() const { return sizeof(*this) + points_.memoryBytes() + grid_.memoryBytes(); }
 
  private:

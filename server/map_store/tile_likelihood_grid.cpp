@@ -1,5 +1,7 @@
 #include "server/map_store/tile_likelihood_grid.hpp"
 
+#include "server/map_store/binary_codec.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -84,6 +86,37 @@ std::size_t TileLikelihoodGrid::memoryBytes() const {
   std::size_t bytes = 0;
   for (const auto& l : levels_) bytes += l.cells.capacity();
   return bytes;
+}
+
+void TileLikelihoodGrid::write(BinaryWriter& out) const {
+  out.put<std::int32_t>(k_), out.put<std::int32_t>(margin_), out.put(resolution_m_), out.put<std::uint64_t>(band_points_);
+  out.put<std::uint32_t>(static_cast<std::uint32_t>(levels_.size()));
+  for (const Level& level : levels_) {
+    out.put(level.origin_x), out.put(level.origin_y), out.put(level.width);
+    out.putVector(level.cells);
+  }
+}
+
+TileLikelihoodGrid TileLikelihoodGrid::read(BinaryReader& in) {
+  TileLikelihoodGrid grid;
+  grid.k_ = in.get<std::int32_t>("grid.k");
+  grid.margin_ = in.get<std::int32_t>("grid.margin");
+  grid.resolution_m_ = in.get<double>("grid.resolution_m");
+  grid.band_points_ = in.get<std::uint64_t>("grid.band_points");
+  const auto levels = in.get<std::uint32_t>("grid.levels");
+  if (grid.k_ < 0 || grid.k_ > 14 || grid.margin_ < 0 || grid.margin_ > (1 << 14) || levels > 24)
+    in.fail("grid.k", "or its margin or level count is out of range");
+  for (std::uint32_t h = 0; h < levels; ++h) {
+    Level level;
+    level.origin_x = in.get<std::int64_t>("grid.level.origin_x");
+    level.origin_y = in.get<std::int64_t>("grid.level.origin_y");
+    level.width = in.get<std::int64_t>("grid.level.width");
+    if (level.width < 0 || level.width > (1 << 15)) in.fail("grid.level.width", "is out of range");
+    level.cells = in.getVector<std::uint8_t>("grid.level.cells", std::uint64_t{1} << 30);
+    if (level.cells.size() != static_cast<std::size_t>(level.width * level.width)) in.fail("grid.level.cells", "do not fill width x width");
+    grid.levels_.push_back(std::move(level));
+  }
+  return grid;
 }
 
 }  // namespace rivermap::map_store

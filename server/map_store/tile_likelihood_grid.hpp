@@ -16,6 +16,9 @@
 
 namespace rivermap::map_store {
 
+class BinaryWriter;
+class BinaryReader;
+
 struct LikelihoodGridConfig {
   double resolution_m = 0.2;  ///< wanted cell size; the actual one divides the tile into 2^k cells
   double sigma_m = 0.25;      ///< spread of the likelihood around each point
@@ -36,6 +39,11 @@ class TileLikelihoodGrid {
     if (x < 0 || y < 0 || x >= l.width || y >= l.width) return 0;
     return l.cells[static_cast<std::size_t>(y * l.width + x)];
   }
+
+  /// The grid as stored with a tile (tile_search_file), and back; read() checks every level's size and
+  /// throws InputError naming the field.
+  void write(BinaryWriter& out) const;
+  static TileLikelihoodGrid read(BinaryReader& in);
 
   int levels() const { return static_cast<int>(levels_.size()); }
   int cellsPerTileLog2() const { return k_; }

@@ -1,8 +1,13 @@
 #include "server/map_store/tile_point_index.hpp"
 
+#include "server/map_store/binary_codec.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace rivermap::map_store {
 
@@ -105,7 +110,7 @@ std::uint64_t packVoxelKey(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
 }
 
 TilePointIndex::TilePointIndex(const std::vector<Eigen::Vector3f>& points_map, const PointIndexConfig& config)
-    : voxel_size_m_(config.voxel_size_m) {
+    : voxel_size_m_(config.voxel_size_m), octants_(config.octants) {
   // 1. A normal per point from its full-density neighbourhood.
   const SortedGrid neighborhood(points_map, config.normal_radius_m);
   std::vector<Eigen::Vector3f> normals(points_map.size());
@@ -128,74 +133,160 @@ TilePointIndex::TilePointIndex(const std::vector<Eigen::Vector3f>& points_map, c
       kept_normals.push_back(normals[i]);
     }
   }
-  // 3. Group by search voxel: contiguous points per voxel, an open-addressing table over the voxels.
-  const SortedGrid voxels(kept, config.voxel_size_m);
-  points_.reserve(kept.size());
-  normals_.reserve(kept.size());
-  std::size_t table = 16;
-  while (table < 2 * kept.size() / 4 + 16) table <<= 1;
-  keys_.assign(table, kEmptyKey);
-  begin_.assign(table, 0);
-  count_.assign(table, 0);
-  mask_ = table - 1;
-  for (std::size_t slot = 0; slot < voxels.keys.size(); ++slot) {
-    if (voxels.keys[slot] == kEmptyKey) continue;
-    const std::uint64_t key = voxels.keys[slot];
-    std::size_t target = mix(key) & mask_;
-    while (keys_[target] != kEmptyKey) target = (target + 1) & mask_;
-    keys_[target] = key;
-    begin_[target] = static_cast<std::uint32_t>(points_.size());
-    for (std::uint32_t i = voxels.begin[slot]; i < voxels.end[slot] && count_[target] < 0xFFFF; ++i) {
-      points_.push_back(kept[voxels.order[i]]);
-      normals_.push_back(kept_normals[voxels.order[i]]);
-      planar_ += normals_.back().isZero() ? 0 : 1;
-      ++count_[target];
+  // 3. Group by search voxel and, inside each, by sub-cell.
+  groupByVoxel(kept, kept_normals);
+}
+
+// The voxels of `kept` in a column-compressed grid over the tile's voxel rectangle (per column the z range
+// it occupies; a query reads one cell, no hash), each voxel's points contiguous and ordered by octant.
+void TilePointIndex::groupByVoxel(const std::vector<Eigen::Vector3f>& kept, const std::vector<Eigen::Vector3f>& kept_normals) {
+  if (kept.empty()) return;
+  const double inverse = 1.0 / voxel_size_m_;
+  const auto voxelOf = [&](const Eigen::Vector3f& p, int a) { return static_cast<std::int64_t>(std::floor(p(a) * inverse)); };
+  std::int64_t lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = voxelOf(kept.front(), a);
+  for (const auto& p : kept)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], voxelOf(p, a)), hi[a] = std::max(hi[a], voxelOf(p, a));
+  origin_x_ = lo[0], origin_y_ = lo[1], columns_x_ = hi[0] - lo[0] + 1, columns_y_ = hi[1] - lo[1] + 1;
+  const auto columnOf = [&](const Eigen::Vector3f& p) {
+    return static_cast<std::size_t>((voxelOf(p, 1) - origin_y_) * columns_x_ + (voxelOf(p, 0) - origin_x_));
+  };
+  // Each column's z range, then the cells of all columns back to back.
+  std::vector<std::int64_t> z_lo(static_cast<std::size_t>(columns_x_ * columns_y_), std::numeric_limits<std::int64_t>::max());
+  std::vector<std::int64_t> z_hi(z_lo.size(), std::numeric_limits<std::int64_t>::min());
+  for (const auto& p : kept) {
+    const std::size_t c = columnOf(p);
+    z_lo[c] = std::min(z_lo[c], voxelOf(p, 2)), z_hi[c] = std::max(z_hi[c], voxelOf(p, 2));
+  }
+  columns_.assign(z_lo.size(), Column{});
+  std::size_t cells = 0;
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    if (z_hi[c] < z_lo[c]) continue;
+    columns_[c] = Column{static_cast<std::int32_t>(z_lo[c]), static_cast<std::uint32_t>(z_hi[c] - z_lo[c] + 1), static_cast<std::uint32_t>(cells)};
+    cells += columns_[c].depth;
+  }
+  if (cells >= (std::size_t{1} << 28)) throw std::length_error("tile point index: the tile spans too many voxels (" + std::to_string(cells) + ")");
+  // Points by (cell, octant): one sort of packed keys.
+  std::vector<std::uint64_t> order(kept.size());  // (cell * 8 + octant) << 32 | point
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const Eigen::Vector3f& p = kept[i];
+    const Column& column = columns_[columnOf(p)];
+    const std::size_t cell = column.first_cell + static_cast<std::size_t>(voxelOf(p, 2) - column.z0);
+    int octant = 0;
+    for (int a = 0; a < 3 && octants_; ++a)  // the half-voxel index's parity: the upper half on this axis
+      octant |= static_cast<int>(static_cast<std::int64_t>(std::floor(2.0 * (p(a) * inverse))) & 1) << a;
+    order[i] = (static_cast<std::uint64_t>(cell * 8 + static_cast<std::size_t>(octant)) << 32) | i;
+  }
+  std::sort(order.begin(), order.end());
+  cells_.assign(cells, Cell{});
+  points_.clear(), normals_.clear();
+  points_.reserve(kept.size()), normals_.reserve(kept.size());
+  for (std::size_t k = 0; k < order.size();) {
+    const std::size_t cell_index = static_cast<std::size_t>(order[k] >> 35);
+    Cell& cell = cells_[cell_index];
+    cell.first_point = static_cast<std::uint32_t>(points_.size());
+    for (std::size_t octant = 0; octant < 8; ++octant) {
+      for (; k < order.size() && (order[k] >> 32) == cell_index * 8 + octant; ++k) {
+        const std::size_t i = order[k] & 0xFFFFFFFFu;
+        points_.push_back(kept[i]);
+        normals_.push_back(kept_normals[i]);
+        planar_ += kept_normals[i].isZero() ? 0 : 1;
+      }
+      const std::size_t end = points_.size() - cell.first_point;
+      if (end > 0xFFFF) throw std::length_error("tile point index: a voxel holds more than 65535 points");
+      cell.octant_end[octant] = static_cast<std::uint16_t>(end);
     }
     ++voxel_count_;
   }
-  if (4 * voxel_count_ > 3 * table) {  // keep the load factor low: grow and re-insert (rare: dense tiles)
-    std::size_t bigger = table;
-    while (bigger < 2 * voxel_count_) bigger <<= 1;
-    std::vector<std::uint64_t> keys(bigger, kEmptyKey);
-    std::vector<std::uint32_t> begins(bigger, 0);
-    std::vector<std::uint16_t> counts(bigger, 0);
-    for (std::size_t s = 0; s < table; ++s) {
-      if (keys_[s] == kEmptyKey) continue;
-      std::size_t target = mix(keys_[s]) & (bigger - 1);
-      while (keys[target] != kEmptyKey) target = (target + 1) & (bigger - 1);
-      keys[target] = keys_[s], begins[target] = begin_[s], counts[target] = count_[s];
-    }
-    keys_.swap(keys), begin_.swap(begins), count_.swap(counts);
-    mask_ = bigger - 1;
-  }
 }
 
-std::size_t TilePointIndex::slotOf(std::uint64_t key) const {
-  std::size_t slot = mix(key) & mask_;
-  while (keys_[slot] != kEmptyKey && keys_[slot] != key) slot = (slot + 1) & mask_;
-  return slot;
-}
-
-bool TilePointIndex::nearestInVoxel(const Eigen::Vector3f& q, std::uint64_t key, float& best_d2,
+bool TilePointIndex::nearestInVoxel(const Eigen::Vector3f& q, const std::int64_t voxel[3], float& best_d2,
                                     registration::MapNeighbor& neighbor) const {
-  if (keys_.empty()) return false;
-  const std::size_t slot = slotOf(key);
-  if (keys_[slot] == kEmptyKey) return false;
+  const std::int64_t cx = voxel[0] - origin_x_, cy = voxel[1] - origin_y_;
+  if (cx < 0 || cy < 0 || cx >= columns_x_ || cy >= columns_y_) return false;
+  const Column& column = columns_[static_cast<std::size_t>(cy * columns_x_ + cx)];
+  const std::int64_t cz = voxel[2] - column.z0;
+  if (cz < 0 || cz >= static_cast<std::int64_t>(column.depth)) return false;
+  const Cell& cell = cells_[column.first_cell + static_cast<std::size_t>(cz)];
+  if (cell.octant_end[7] == 0) return false;
+  // Per axis: the query's half of the voxel, and the squared distance to the other half (a lower bound of
+  // any point there, less a margin for rounding at the middle plane).
+  int own = 0;
+  float across2[3] = {0.0f, 0.0f, 0.0f};
+  for (int a = 0; a < 3 && octants_; ++a) {
+    const double offset = static_cast<double>(q(a)) - (static_cast<double>(voxel[a]) + 0.5) * voxel_size_m_;
+    own |= (offset >= 0.0 ? 1 : 0) << a;
+    const double gap = std::max(0.0, std::abs(offset) - 1e-4);
+    across2[a] = static_cast<float>(gap * gap);
+  }
+  const Eigen::Vector3f* points = points_.data() + cell.first_point;
   std::int64_t found = -1;
-  const std::uint32_t end = begin_[slot] + count_[slot];
-  for (std::uint32_t i = begin_[slot]; i < end; ++i) {
-    const float d2 = (points_[i] - q).squaredNorm();
-    if (d2 < best_d2) best_d2 = d2, found = i;
+  // Own octant first, then those across one, two and three middle planes.
+  static constexpr int kAcross[8] = {0, 1, 2, 4, 3, 5, 6, 7};
+  for (const int across : kAcross) {
+    const float bound = ((across & 1) ? across2[0] : 0.0f) + ((across & 2) ? across2[1] : 0.0f) + ((across & 4) ? across2[2] : 0.0f);
+    if (bound >= best_d2) continue;
+    const int octant = own ^ across;
+    float best = best_d2;
+    for (std::uint32_t i = octant ? cell.octant_end[octant - 1] : 0, end = cell.octant_end[octant]; i < end; ++i) {
+      const float d2 = (points[i] - q).squaredNorm();
+      if (d2 < best) best = d2, found = i;
+    }
+    best_d2 = best;
   }
   if (found < 0) return false;
-  neighbor.point = points_[static_cast<std::size_t>(found)].cast<double>();
-  neighbor.normal = normals_[static_cast<std::size_t>(found)].cast<double>();
+  const std::size_t index = cell.first_point + static_cast<std::size_t>(found);
+  neighbor.point = points_[index].cast<double>();
+  neighbor.normal = normals_[index].cast<double>();
   return true;
 }
 
+void TilePointIndex::write(BinaryWriter& out) const {
+  out.put(voxel_size_m_);
+  out.put<std::uint8_t>(octants_ ? 1 : 0);
+  out.put(origin_x_), out.put(origin_y_), out.put(columns_x_), out.put(columns_y_);
+  out.put<std::uint64_t>(voxel_count_), out.put<std::uint64_t>(planar_);
+  out.putVector(columns_);
+  out.putVector(cells_);
+  out.putVector(points_);
+  out.putVector(normals_);
+}
+
+TilePointIndex TilePointIndex::read(BinaryReader& in) {
+  constexpr std::uint64_t kMaxElements = std::uint64_t{1} << 28;
+  TilePointIndex index;
+  index.voxel_size_m_ = in.get<double>("points.voxel_size_m");
+  if (!(index.voxel_size_m_ > 0.0) || !std::isfinite(index.voxel_size_m_)) in.fail("points.voxel_size_m", "is not a positive size");
+  index.octants_ = in.get<std::uint8_t>("points.octants") != 0;
+  index.origin_x_ = in.get<std::int64_t>("points.origin_x");
+  index.origin_y_ = in.get<std::int64_t>("points.origin_y");
+  index.columns_x_ = in.get<std::int64_t>("points.columns_x");
+  index.columns_y_ = in.get<std::int64_t>("points.columns_y");
+  index.voxel_count_ = in.get<std::uint64_t>("points.voxels");
+  index.planar_ = in.get<std::uint64_t>("points.planar");
+  index.columns_ = in.getVector<Column>("points.columns", kMaxElements);
+  index.cells_ = in.getVector<Cell>("points.cells", kMaxElements);
+  index.points_ = in.getVector<Eigen::Vector3f>("points.points", kMaxElements);
+  index.normals_ = in.getVector<Eigen::Vector3f>("points.normals", kMaxElements);
+  if (index.columns_x_ < 0 || index.columns_y_ < 0 || index.columns_x_ > (1 << 21) || index.columns_y_ > (1 << 21) ||
+      static_cast<std::uint64_t>(index.columns_x_ * index.columns_y_) != index.columns_.size())
+    in.fail("points.columns", "does not match columns_x x columns_y");
+  for (const Column& column : index.columns_)
+    if (std::uint64_t{column.first_cell} + column.depth > index.cells_.size()) in.fail("points.columns", "points past the cells");
+  for (const Cell& cell : index.cells_) {
+    for (int o = 1; o < 8; ++o)
+      if (cell.octant_end[o] < cell.octant_end[o - 1]) in.fail("points.cells", "has octant ends out of order");
+    if (std::uint64_t{cell.first_point} + cell.octant_end[7] > index.points_.size()) in.fail("points.cells", "points past the points");
+  }
+  if (index.normals_.size() != index.points_.size()) in.fail("points.normals", "differ in count from the points");
+  for (const auto& p : index.points_)
+    if (!p.allFinite()) in.fail("points.points", "holds a NaN or infinite coordinate");
+  return index;
+}
+
 std::size_t TilePointIndex::memoryBytes() const {
-  return keys_.capacity() * sizeof(std::uint64_t) + begin_.capacity() * sizeof(std::uint32_t) +
-         count_.capacity() * sizeof(std::uint16_t) + (points_.capacity() + normals_.capacity()) * sizeof(Eigen::Vector3f);
+  return columns_.capacity() * sizeof(Column) + cells_.capacity() * sizeof(Cell) +
+         (points_.capacity() + normals_.capacity()) * sizeof(Eigen::Vector3f);
 }
 
 }  // namespace rivermap::map_store

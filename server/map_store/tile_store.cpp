@@ -3,22 +3,32 @@
 #include <cmath>
 
 #include "server/map_store/map_tile.hpp"
+#include "server/map_store/tile_search_file.hpp"
 #include "shared/core/input_error.hpp"
 
 namespace rivermap::map_store {
 
 TileStore::TileStore(std::filesystem::path map_folder, TileStoreConfig config)
-    : folder_(std::move(map_folder)), config_(config), manifest_(map::readMapFolder(folder_)) {
-  geometry_.tile_size_m = manifest_.tile_size_m;
-  geometry_.band_min_z_m = manifest_.band.map_z_min_m;
-  geometry_.band_max_z_m = manifest_.band.map_z_max_m;
+    : folder_(std::move(map_folder)), config_(config), manifest_(map::readMapFolder(folder_)), geometry_(tileGeometryOf(manifest_)) {
   stats_.tiles_in_map = manifest_.tiles.size();
 }
 
+// The stored search structures when the map has them for this server's settings (a file read); else the
+// tile's points, built into them here.
 std::shared_ptr<const MapTile> TileStore::load(const map::TileEntry& entry) {
+  if (!entry.search.empty()) {
+    auto stored = readTileSearchFile(folder_ / entry.search, entry.id, geometry_, config_.tile,
+                                     config_.verify_checksums ? entry.search_sha256 : std::string());
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++(stored ? stats_.search_read : stats_.search_stale);
+    if (stored) return stored;
+  }
   if (config_.verify_checksums) map::verifyTile(folder_, entry);
   const std::vector<Eigen::Vector3f> points = map::readTilePoints(folder_, entry);
-  return std::make_shared<const MapTile>(entry.id, points, geometry_, config_.tile);
+  auto built = std::make_shared<const MapTile>(entry.id, points, geometry_, config_.tile);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  ++stats_.search_built;
+  return built;
 }
 
 std::shared_ptr<const MapTile> TileStore::tile(map::TileId id) {

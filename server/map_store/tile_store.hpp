@@ -1,6 +1,7 @@
 #pragma once
 // The server's view of a map folder: tiles are loaded on demand around a position, verified against their
-// SHA-256 in map.json, turned into search structures once (MapTile), and kept within a memory budget, least
+// SHA-256 in map.json, their search structures (MapTile) read from the map (tile_search_file) or, when it
+// has none for these settings, built once, and kept within a memory budget, least
 // recently used out. Readers on many threads share tiles through shared_ptr: an evicted tile stays alive
 // for the readers still holding it, and a tile two readers want at once is loaded once.
 #include <Eigen/Core>
@@ -29,6 +30,9 @@ struct TileStoreStats {
   std::size_t tiles_in_map = 0, tiles_loaded = 0, memory_bytes = 0;
   std::size_t loads = 0, hits = 0, evictions = 0, failures = 0;
   double load_ms_total = 0.0;  ///< read + verify + build, summed over loads
+  /// How the loads got their search structures: read from the map's stored ones, built from the points
+  /// (the map has none), or built because the stored ones were made with other settings.
+  std::size_t search_read = 0, search_built = 0, search_stale = 0;
 };
 
 class TileStore {

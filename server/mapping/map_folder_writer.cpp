@@ -9,6 +9,7 @@
 #include <ctime>
 #include <optional>
 
+#include "server/map_store/tile_search_file.hpp"
 #include "server/mapping/projection_match.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/io/atomic_file.hpp"
@@ -102,6 +103,8 @@ WriteSummary writeMapFolder(const fs::path& folder_in, const BuiltMap& built) {
   manifest.passes = built.passes;
   WriteSummary summary;
   std::vector<map::TileId> ids;
+  const map_store::MapTileGeometry geometry = map_store::tileGeometryOf(manifest);
+  const map_store::MapTileConfig search_config;  // the server's defaults; a server set otherwise builds its own
   for (const auto& tile : built.tiles) {
     map::TileEntry entry;
     entry.id = tile.id;
@@ -112,7 +115,8 @@ WriteSummary writeMapFolder(const fs::path& folder_in, const BuiltMap& built) {
     io::writeFileAtomically(staging.path() / entry.bt, tile.bt);
     entry.pcd_sha256 = map::sha256FileHex(staging.path() / entry.pcd);
     entry.bt_sha256 = map::sha256Hex(tile.bt);
-    summary.bytes += fs::file_size(staging.path() / entry.pcd) + tile.bt.size();
+    map_store::storeTileSearch(staging.path(), entry, tile.points, geometry, search_config);  // the relocalizer's structures
+    summary.bytes += fs::file_size(staging.path() / entry.pcd) + tile.bt.size() + fs::file_size(staging.path() / entry.search);
     entry.bounds_min_m = entry.bounds_max_m = tile.points.front().cast<double>();
     for (const auto& p : tile.points) {
       entry.bounds_min_m = entry.bounds_min_m.cwiseMin(p.cast<double>());

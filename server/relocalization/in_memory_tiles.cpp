@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "server/map_store/tile_search_file.hpp"
 #include "shared/map/map_folder.hpp"
 
 namespace rivermap::relocalization {
@@ -14,25 +15,25 @@ double secondsSince(Clock::time_point start) { return std::chrono::duration<doub
 
 }  // namespace
 
-map_store::MapTileGeometry tileGeometryOf(const map::MapManifest& manifest) {
-  map_store::MapTileGeometry geometry;
-  geometry.tile_size_m = manifest.tile_size_m;
-  geometry.band_min_z_m = manifest.band.map_z_min_m;
-  geometry.band_max_z_m = manifest.band.map_z_max_m;
-  return geometry;
-}
-
 InMemoryTiles InMemoryTiles::fromMapFolder(const std::filesystem::path& map_folder, const map_store::MapTileConfig& config,
                                            TileLoadStats* stats, const Eigen::Vector2d& region_min_m,
                                            const Eigen::Vector2d& region_max_m) {
   const map::MapManifest manifest = map::readMapFolder(map_folder);
-  InMemoryTiles tiles(tileGeometryOf(manifest));
+  InMemoryTiles tiles(map_store::tileGeometryOf(manifest));
   TileLoadStats local;
   for (const auto& entry : manifest.tiles) {
     const Eigen::Vector2d lower = map::tileLowerLeft_m(entry.id, manifest.tile_size_m);
     const Eigen::Vector2d upper = lower + Eigen::Vector2d::Constant(manifest.tile_size_m);
     if ((upper.array() < region_min_m.array()).any() || (lower.array() > region_max_m.array()).any()) continue;
     auto start = Clock::now();
+    if (!entry.search.empty())  // the map's stored structures, when they were made with these settings
+      if (auto stored = map_store::readTileSearchFile(map_folder / entry.search, entry.id, tiles.geometry_, config, entry.search_sha256)) {
+        local.stored_read_s += secondsSince(start);
+        ++local.stored;
+        local.points += stored->inputPoints();
+        tiles.add(std::move(stored));
+        continue;
+      }
     map::verifyTile(map_folder, entry);
     const std::vector<Eigen::Vector3f> points = map::readTilePoints(map_folder, entry);
     local.read_s += secondsSince(start);

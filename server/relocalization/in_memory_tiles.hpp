@@ -13,13 +13,12 @@ namespace rivermap::relocalization {
 
 struct TileLoadStats {
   std::size_t tiles = 0, points = 0;
-  double read_s = 0.0;    ///< checksum and PCD reading
+  double read_s = 0.0;    ///< checksum and PCD reading (tiles built here)
   double build_s = 0.0;   ///< MapTile construction (point index and likelihood pyramid)
+  std::size_t stored = 0; ///< tiles whose search structures were read from the map (tile_search_file)
+  double stored_read_s = 0.0;  ///< their read, checksum included
   std::size_t memory_bytes = 0;
 };
-
-/// The geometry a map folder's manifest gives its tiles.
-map_store::MapTileGeometry tileGeometryOf(const map::MapManifest& manifest);
 
 class InMemoryTiles final : public TileSource {
  public:

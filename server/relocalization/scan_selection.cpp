@@ -11,6 +11,34 @@ Eigen::Matrix3d levellingOf(const Eigen::Matrix3d& R) {
   return Eigen::AngleAxisd(-yawOf(R), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
 }
 
+namespace {
+
+// Spreads the low 16 bits of v to the even bits (Morton interleaving).
+std::uint32_t spreadBits(std::uint32_t v) {
+  v &= 0xFFFF;
+  v = (v | (v << 8)) & 0x00FF00FFu;
+  v = (v | (v << 4)) & 0x0F0F0F0Fu;
+  v = (v | (v << 2)) & 0x33333333u;
+  return (v | (v << 1)) & 0x55555555u;
+}
+
+}  // namespace
+
+// The fine points in Z order of their 1 m x, y cells: consecutive nearest-point queries then read the same
+// map voxels, which stay in the cache (a shuffled order made every query a cache miss on tiles of megabytes).
+void ScanSelector::sortForLocality(std::vector<Eigen::Vector3d>& points) {
+  morton_.clear();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto cell = [](double v) { return static_cast<std::uint32_t>(static_cast<std::int64_t>(std::floor(v)) + (1 << 15)); };
+    const std::uint64_t code = spreadBits(cell(points[i].x())) | (std::uint64_t{spreadBits(cell(points[i].y()))} << 1);
+    morton_.push_back({code, static_cast<std::uint32_t>(i)});
+  }
+  std::sort(morton_.begin(), morton_.end());
+  sorted_.clear();
+  for (const auto& entry : morton_) sorted_.push_back(points[entry.second]);
+  points.swap(sorted_);
+}
+
 ScanSelectionCounts ScanSelector::select(const std::vector<Eigen::Vector3d>& scan, const Eigen::Isometry3d& prior,
                                          double band_min_z_m, double band_max_z_m) {
   ScanSelectionCounts counts;
@@ -65,6 +93,7 @@ ScanSelectionCounts ScanSelector::select(const std::vector<Eigen::Vector3d>& sca
     }
     fine_.resize(config_.max_fine_points);
   }
+  sortForLocality(fine_);
   counts.fine = fine_.size();
   return counts;
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace rivermap::relocalization {
@@ -38,8 +39,11 @@ class ScanSelector {
   const ScanSelectionConfig& config() const { return config_; }
 
  private:
+  void sortForLocality(std::vector<Eigen::Vector3d>& points);
+
   ScanSelectionConfig config_;
-  std::vector<Eigen::Vector3d> valid_, band_, fine_;
+  std::vector<Eigen::Vector3d> valid_, band_, fine_, sorted_;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> morton_;
   std::vector<Eigen::Vector2d> level_xy_;
   std::vector<std::uint64_t> keys_;
   std::vector<std::uint32_t> order_;

@@ -99,10 +99,10 @@ bool TileSet::nearest(const Eigen::Vector3d& query, registration::MapNeighbor& n
   for (int k = 0; k < n; ++k) {
     const Candidate& c = candidates[k];
     if (c.d2 >= best_d2) break;  // this voxel and every later one lie farther than the best point
-    const std::uint64_t key = map_store::packVoxelKey(c.x, c.y, c.z);
+    const std::int64_t voxel[3] = {c.x, c.y, c.z};
     if (voxels_per_tile_ > 0) {  // voxels nest in tiles: one tile per voxel
       if (const auto* tile = tileAt(floorDiv(c.x, voxels_per_tile_), floorDiv(c.y, voxels_per_tile_)))
-        found = tile->points().nearestInVoxel(q, key, best_d2, neighbor) || found;
+        found = tile->points().nearestInVoxel(q, voxel, best_d2, neighbor) || found;
       continue;
     }
     // Otherwise every tile whose square meets the voxel holds some of its points.
@@ -113,7 +113,7 @@ bool TileSet::nearest(const Eigen::Vector3d& query, registration::MapNeighbor& n
     const auto ty1 = static_cast<std::int64_t>(std::floor(std::nextafter(y0 + voxel_size_m_, y0) / tile_size_m_));
     for (std::int64_t ty = ty0; ty <= ty1; ++ty)
       for (std::int64_t tx = tx0; tx <= tx1; ++tx)
-        if (const auto* tile = tileAt(tx, ty)) found = tile->points().nearestInVoxel(q, key, best_d2, neighbor) || found;
+        if (const auto* tile = tileAt(tx, ty)) found = tile->points().nearestInVoxel(q, voxel, best_d2, neighbor) || found;
   }
   if (found) neighbor.distance_m = std::sqrt(static_cast<double>(best_d2));
   return found;

@@ -43,6 +43,7 @@ ShoreServer::ShoreServer(ShoreServerConfig config)
     : config_(std::move(config)),
       store_(config_.map_folder, config_.tiles),
       source_(store_),
+      prefetcher_(store_, config_.prefetch),
       participant_(config_.domain_id, config_.dds_profile_xml, config_.security_folder),
       upload_reader_(participant_.createReader(dds::Topic::kScanUpload, dds::kEveryBoatPartition)),
       tile_request_reader_(participant_.createReader(dds::Topic::kTileRequest, dds::kEveryBoatPartition)),
@@ -185,6 +186,7 @@ void ShoreServer::takeUploads(double now_s) {
       job.request.T_map_sensor_prior = dds::toIsometry(upload.prior.pose);
       job.request.prior_covariance = dds::toCovariance(upload.prior);
       job.request.stamp_s = dds::toSeconds(upload.scan_stamp);
+      prefetcher_.observe(boat, job.request.stamp_s, job.request.T_map_sensor_prior.translation().head<2>());
       {
         std::lock_guard<std::mutex> lock(mutex_);
         auto& record = boats_[boat];

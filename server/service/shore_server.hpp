@@ -18,6 +18,7 @@
 #include "server/service/latency_window.hpp"
 #include "server/service/sender_partition.hpp"
 #include "server/service/store_tile_source.hpp"
+#include "server/service/tile_prefetcher.hpp"
 #include "server/service/tile_transfer.hpp"
 #include "server/service/upload_throttle.hpp"
 #include "server/service/work_queue.hpp"
@@ -41,6 +42,7 @@ struct ShoreServerConfig {
   UploadThrottleConfig throttle; ///< per-boat upload rate
   double status_period_s = 1.0;
   map_store::TileStoreConfig tiles;
+  TilePrefetchConfig prefetch;   ///< tiles ahead of each boat, loaded before its requests need them
   relocalization::RelocalizerConfig relocalizer;
 };
 
@@ -60,6 +62,8 @@ class ShoreServer {
   void run(const std::atomic<bool>& stop, const std::function<void(double)>& on_tick = {});
   ShoreServerCounters counters() const;
   const map::MapManifest& manifest() const { return store_.manifest(); }
+  map_store::TileStoreStats tileStats() const { return store_.stats(); }
+  TilePrefetchStats prefetchStats() const { return prefetcher_.stats(); }
 
  private:
   struct Job {
@@ -89,6 +93,7 @@ class ShoreServer {
   ShoreServerConfig config_;
   map_store::TileStore store_;
   StoreTileSource source_;
+  TilePrefetcher prefetcher_;
   dds::Participant participant_;
   dds_entity_t upload_reader_ = 0, tile_request_reader_ = 0;
   dds_entity_t catalog_writer_ = 0, server_status_writer_ = 0, fleet_writer_ = 0;

@@ -178,6 +178,12 @@ TileEntry tileFrom(const Fields& f) {
   if (!isSha256Hex(t.pcd_sha256)) f.fail("pcd_sha256", "'" + t.pcd_sha256 + "' is not 64 lowercase hex digits");
   t.bt_sha256 = f.text("bt_sha256");
   if (!isSha256Hex(t.bt_sha256)) f.fail("bt_sha256", "'" + t.bt_sha256 + "' is not 64 lowercase hex digits");
+  if (f.has("search")) {
+    t.search = f.text("search");
+    if (t.search != tileSearchPath(t.id)) f.fail("search", "'" + t.search + "' is not '" + tileSearchPath(t.id) + "' (the path of tile ix, iy)");
+    t.search_sha256 = f.text("search_sha256");
+    if (!isSha256Hex(t.search_sha256)) f.fail("search_sha256", "'" + t.search_sha256 + "' is not 64 lowercase hex digits");
+  }
   t.bounds_min_m = f.vector3("bounds_min_m");
   t.bounds_max_m = f.vector3("bounds_max_m");
   if ((t.bounds_min_m.array() > t.bounds_max_m.array()).any()) f.fail("bounds_max_m", "below bounds_min_m");
@@ -200,15 +206,19 @@ std::size_t MapManifest::pointCount() const {
 
 std::string tilePcdPath(TileId id) { return "tiles/" + tileStem(id) + ".pcd"; }
 std::string tileBtPath(TileId id) { return "tiles/" + tileStem(id) + ".bt"; }
+std::string tileSearchPath(TileId id) { return "tiles/" + tileStem(id) + ".search"; }
 
 void writeMapManifest(const std::filesystem::path& path, const MapManifest& m) {
   json tiles = json::array();
   std::vector<TileEntry> sorted = m.tiles;
   std::sort(sorted.begin(), sorted.end(), [](const TileEntry& a, const TileEntry& b) { return a.id < b.id; });
-  for (const auto& t : sorted)
-    tiles.push_back({{"ix", t.id.ix}, {"iy", t.id.iy}, {"pcd", t.pcd}, {"bt", t.bt}, {"points", t.points},
-                     {"version", t.version}, {"pcd_sha256", t.pcd_sha256}, {"bt_sha256", t.bt_sha256},
-                     {"bounds_min_m", vec3(t.bounds_min_m)}, {"bounds_max_m", vec3(t.bounds_max_m)}});
+  for (const auto& t : sorted) {
+    json tile = {{"ix", t.id.ix}, {"iy", t.id.iy}, {"pcd", t.pcd}, {"bt", t.bt}, {"points", t.points},
+                 {"version", t.version}, {"pcd_sha256", t.pcd_sha256}, {"bt_sha256", t.bt_sha256},
+                 {"bounds_min_m", vec3(t.bounds_min_m)}, {"bounds_max_m", vec3(t.bounds_max_m)}};
+    if (!t.search.empty()) tile["search"] = t.search, tile["search_sha256"] = t.search_sha256;
+    tiles.push_back(std::move(tile));
+  }
   json passes = json::array();
   for (const auto& p : m.passes)
     passes.push_back({{"folder", p.folder}, {"scenario", p.scenario}, {"pass", p.pass}, {"start_utc", p.start_utc},

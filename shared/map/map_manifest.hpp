@@ -73,6 +73,10 @@ struct TileEntry {
   long long version = 1;   ///< 1 when the tile first appears, +1 on every build that changes either file
   std::string pcd_sha256;  ///< lowercase hex of the PCD file
   std::string bt_sha256;   ///< lowercase hex of the .bt file
+  /// The relocalizer's search structures, built at map build time ("tiles/<stem>.search", server/map_store/
+  /// tile_search_file); empty when the map has none (the server then builds them when it loads the tile).
+  std::string search;
+  std::string search_sha256;
   Eigen::Vector3d bounds_min_m = Eigen::Vector3d::Zero();  ///< of the PCD's points, map frame
   Eigen::Vector3d bounds_max_m = Eigen::Vector3d::Zero();
 };
@@ -96,6 +100,7 @@ struct MapManifest {
 /// The relative paths a tile's files have in a map folder: "tiles/<stem>.pcd" and "tiles/<stem>.bt".
 std::string tilePcdPath(TileId id);
 std::string tileBtPath(TileId id);
+std::string tileSearchPath(TileId id);
 
 /// Keys in alphabetical order, tiles sorted; atomic (temporary file, then rename).
 void writeMapManifest(const std::filesystem::path& path, const MapManifest& manifest);

@@ -62,3 +62,9 @@ target_compile_definitions(bench_console PRIVATE RIVERMAP_SOURCE_DIR="${PROJECT_
 add_dependencies(bench_console rivermap-console)
 add_test(NAME console_bench_smoke COMMAND bench_console --boats 5 --seconds 3 --warmup 1 --no-browser)
 set_tests_properties(console_bench_smoke PROPERTIES PASS_REGULAR_EXPRESSION "rivermap-console WebSocket" TIMEOUT 120)
+
+# The fine stage's nearest-point search over a map's tiles (whole voxels or octants, shuffled against
+# Z-ordered queries) against PCL's KdTreeFLANN on the same points, e.g.
+#   build/bin/bench_tile_index --map out/demo/map --navigation out/demo/navigation
+rivermap_program(bench_tile_index SOURCES bench_tile_index.cpp
+  DEPS rivermap::relocalization rivermap::odometry rivermap::dataset rivermap::pcl CLI11::CLI11)

@@ -311,6 +311,8 @@ int main(int argc, char** argv) {
     if (!skip_pcl)
       std::printf("PCL: NDT resolution %.1f m, step %.2f, %d iterations; ICP correspondences <= %.1f m, %d iterations\n", ndt_resolution,
                   ndt_step, ndt_iterations, icp_distance, icp_iterations);
+    std::printf("tiles: %zu of %zu read from the map's stored search structures (tiles/*.search; for those 'build' is that read)\n",
+                load.stored, tiles->size());
     std::printf("tiles: build (point index + likelihood pyramid) p50 %.1f ms, max %.1f ms per tile%s; memory p50 %.2f MiB, max %.2f MiB "
                 "per tile, %.1f MiB in all\n",
                 percentile(tile_ms, 0.5), percentile(tile_ms, 1.0),

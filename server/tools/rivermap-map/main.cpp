@@ -1,13 +1,15 @@
 // rivermap-map: base maps from survey passes (build), their accuracy against the simulator's true surfaces
-// (accuracy), and what a map folder holds (info). docs/map-format.md describes the folder.
+// (accuracy), what a map folder holds (info), and the relocalizer's stored search structures (index). docs/map-format.md describes the folder.
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "server/map_store/tile_search_file.hpp"
 #include "server/mapping/map_accuracy.hpp"
 #include "server/mapping/map_builder.hpp"
 #include "server/mapping/map_folder_writer.hpp"
@@ -25,6 +27,7 @@ constexpr const char* kDescription =
     "  build     passes + trajectories -> a map folder (PCD + OctoMap .bt per tile, Autoware metadata, map.json)\n"
     "  accuracy  distance of the map's points to the simulator's true surfaces, overall, per section and tile\n"
     "  info      what a map folder holds; --verify checks every tile's SHA-256\n"
+    "  index     (re)writes every tile's search structures (tiles/*.search) for a map built without them\n"
     "Exit status: 0 on success, 1 for bad input (the message names the file or option), 2 for a bad command line.";
 
 constexpr const char* kBuildFooter =
@@ -45,7 +48,9 @@ constexpr const char* kBuildFooter =
     "     leaf ends below --free-probability occupancy, with no occupied leaf next to it, was seen free later (a\n"
     "     boat that left) and is dropped. The trees become the tiles' .bt files.\n"
     "  5. points are cut into --tile-size squares on the map axes and written to OUT through a temporary folder that\n"
-    "     replaces OUT in one rename: a tile keeps its version when unchanged, changed tiles get version + 1.\n"
+    "     replaces OUT in one rename: a tile keeps its version when unchanged, changed tiles get version + 1. Each\n"
+    "     tile also gets the relocalizer's search structures (tiles/*.search, with the server's default settings),\n"
+    "     so that the server reads them instead of building them while a boat waits.\n"
     "Example: rivermap-map build --pass out/demo/survey:out/demo/survey_adjusted.tum -o out/demo/map\n";
 
 struct BuildOptions {
@@ -135,6 +140,18 @@ int runInfo(const std::string& map, bool verify) {
   return 0;
 }
 
+int runIndex(const std::string& map, bool quiet) {
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t tiles = 0;
+  rivermap::map_store::indexMapFolder(map, rivermap::map_store::MapTileConfig{}, [&](std::size_t done, std::size_t total) {
+    tiles = total;
+    if (!quiet && (done == total || done % 10 == 0)) std::fprintf(stderr, "  search structures %zu / %zu tiles\n", done, total);
+  });
+  std::printf("map %s: search structures of %zu tiles written (%.1f s); map.json lists them with their SHA-256\n", map.c_str(), tiles,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -195,10 +212,23 @@ int main(int argc, char** argv) {
   info->add_option("map", map, "map folder")->required();
   info->add_flag("--verify", verify, "recompute every tile's SHA-256 and compare it with map.json");
 
+  CLI::App* index = app.add_subcommand("index", "write every tile's search structures (tiles/*.search) into a map folder");
+  index->footer(
+      "\nThe relocalizer's search structures of each tile (the point index with plane normals and the likelihood\n"
+      "pyramid, docs/map-format.md) are built from the tile's points, with the server's default settings, written\n"
+      "beside its PCD and listed in map.json with their SHA-256. `build` does this already; `index` is for maps built\n"
+      "before it did. A server whose settings differ builds its own when it loads a tile (as for a map without them).\n"
+      "Example: rivermap-map index out/demo/map\n");
+  std::string index_map;
+  bool index_quiet = false;
+  index->add_option("map", index_map, "map folder")->required();
+  index->add_flag("-q,--quiet", index_quiet, "no progress on stderr");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (build->parsed()) return runBuild(b);
     if (accuracy->parsed()) return runAccuracy(map, world, json, tiles);
+    if (index->parsed()) return runIndex(index_map, index_quiet);
     return runInfo(map, verify);
   } catch (const rivermap::InputError& error) {
     std::fprintf(stderr, "rivermap-map: %s\n", error.what());

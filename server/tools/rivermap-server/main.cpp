@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
   app.add_option("--boats", boats, "comma-separated boat ids served (others are rejected); default: any boat");
   app.add_option("--memory-budget-mb", budget_mb, "memory for loaded tiles; least recently used tiles leave")
       ->capture_default_str();
+  app.add_option("--prefetch-seconds", config.prefetch.lookahead_s,
+                 "load the tiles a boat reaches within this many seconds at its speed before it asks (0: off)")
+      ->capture_default_str();
   app.add_option("--server-id", config.server_id, "name in the server status")->capture_default_str();
   app.add_option("--map-id", config.map_id, "name of the map in the tile catalog")->capture_default_str();
   app.add_flag("-q,--quiet", quiet, "no status lines on stderr");
@@ -68,9 +71,12 @@ int main(int argc, char** argv) {
       if (!boat.empty()) config.boats.insert(boat);
     config.tiles.memory_budget_bytes = budget_mb * 1024 * 1024;
     rivermap::service::ShoreServer server(config);
+    std::size_t stored = 0;
+    for (const auto& tile : server.manifest().tiles) stored += tile.search.empty() ? 0 : 1;
     if (!quiet)
-      std::fprintf(stderr, "rivermap-server: map %s (version %lld, %zu tiles), %zu workers, domain %d%s: serving\n",
-                   config.map_folder.string().c_str(), server.manifest().map_version, server.manifest().tiles.size(),
+      std::fprintf(stderr, "rivermap-server: map %s (version %lld, %zu tiles, %zu with stored search structures%s), %zu workers, domain %d%s: serving\n",
+                   config.map_folder.string().c_str(), server.manifest().map_version, server.manifest().tiles.size(), stored,
+                   stored < server.manifest().tiles.size() ? ": the others are built on first use; `rivermap-map index` stores them" : "",
                    config.workers, static_cast<int>(config.domain_id), config.security_folder.empty() ? "" : ", DDS Security");
     rivermap::systemd::Notifier systemd;  // under systemd (Type=notify): ready once the map is loaded, then the watchdog
     systemd.ready("serving " + config.map_folder.string());
@@ -85,6 +91,11 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(c.rejected), static_cast<unsigned long long>(c.busy),
                    static_cast<unsigned long long>(c.tile_requests), static_cast<unsigned long long>(c.chunks_sent),
                    static_cast<unsigned long long>(c.wrong_partition), static_cast<unsigned long long>(c.throttled));
+    const auto t = server.tileStats();
+    if (!quiet)
+      std::fprintf(stderr, "rivermap-server: tiles: %zu loads (%zu stored search structures read, %zu built), %.0f ms loading in all; "
+                   "%zu prefetch tracks\n", t.loads, t.search_read, t.search_built + t.search_stale, t.load_ms_total,
+                   server.prefetchStats().tracks);
   } catch (const rivermap::InputError& error) {
     std::fprintf(stderr, "rivermap-server: %s\n", error.what());
     return 1;

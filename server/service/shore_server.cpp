@@ -117,6 +117,13 @@ bool ShoreServer::fromItsOwnPartition(SenderPartitions& senders, const dds_sampl
   return false;
 }
 
+bool ShoreServer::inOurRegion(const Eigen::Vector2d& position_m) {
+  if (config_.region.contains(position_m)) return true;
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++counters_.other_region;
+  return false;
+}
+
 void ShoreServer::tellThrottled(const rivermap_msg_ScanUpload& upload, const std::string& boat, double now_s) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -167,6 +174,7 @@ void ShoreServer::takeUploads(double now_s) {
                "malformed upload: " + problem);
         continue;
       }
+      if (!inOurRegion(Eigen::Vector2d(upload.prior.pose.position_m[0], upload.prior.pose.position_m[1]))) continue;
       const std::string boat(upload.boat_id);
       if (!config_.boats.empty() && config_.boats.count(boat) == 0) {
         reject(upload.boat_id, upload.request_id, upload.scan_stamp, rivermap_msg_CORRECTION_REJECTED,
@@ -251,6 +259,7 @@ void ShoreServer::takeTileRequests() {
       if (!infos[i].valid_data) continue;
       const auto& request = *static_cast<const rivermap_msg_TileRequest*>(samples[i]);
       if (!fromItsOwnPartition(tile_request_senders_, infos[i], dds::fromBounded(request.boat_id), "tile request")) continue;
+      if (!inOurRegion(Eigen::Vector2d(request.center_m[0], request.center_m[1]))) continue;
       answerTileRequest(request);
     }
     dds_return_loan(tile_request_reader_, samples, n);

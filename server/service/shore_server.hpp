@@ -17,6 +17,7 @@
 #include "server/service/boat_writers.hpp"
 #include "server/service/latency_window.hpp"
 #include "server/service/sender_partition.hpp"
+#include "server/service/service_region.hpp"
 #include "server/service/store_tile_source.hpp"
 #include "server/service/tile_prefetcher.hpp"
 #include "server/service/tile_transfer.hpp"
@@ -39,6 +40,7 @@ struct ShoreServerConfig {
   std::size_t workers = 2;       ///< relocalization threads (one per core)
   std::size_t queue_capacity = 32;
   std::set<std::string> boats;   ///< boats served; empty: any boat
+  ServiceRegion region;          ///< uploads and tile requests answered: those whose prior / centre lies in it
   UploadThrottleConfig throttle; ///< per-boat upload rate
   double status_period_s = 1.0;
   map_store::TileStoreConfig tiles;
@@ -50,6 +52,7 @@ struct ShoreServerCounters {
   std::uint64_t answered = 0, ok = 0, rejected = 0, busy = 0, tile_requests = 0, chunks_sent = 0;
   std::uint64_t wrong_partition = 0;  ///< samples dropped: their boat_id is not their partition's boat
   std::uint64_t throttled = 0;        ///< uploads dropped: over their boat's rate
+  std::uint64_t other_region = 0;     ///< uploads and tile requests left to another region's server
 };
 
 class ShoreServer {
@@ -84,6 +87,8 @@ class ShoreServer {
   void sendTileFile(const TileFileToSend& file, dds_entity_t writer, rivermap_msg_TileChunk& message);
   void relocalize(Job& job, std::size_t worker);
   /// False (the sample is dropped and counted) when `claimed` is not the boat of the writer's partition.
+  /// False (counted) when `position_m` is another region's.
+  bool inOurRegion(const Eigen::Vector2d& position_m);
   bool fromItsOwnPartition(SenderPartitions& senders, const dds_sample_info_t& info, const std::string& claimed,
                            const char* what);
   void tellThrottled(const rivermap_msg_ScanUpload& upload, const std::string& boat, double now_s);

@@ -6,6 +6,9 @@
 // --secure: the same fleets again against a server with DDS Security (a PKI made by rivermap-pki; the bench
 // is enrolled as a "simulator", the one role that may publish as any boat) and the ratio secure / plain.
 // --flood: one more boat at 100 times --upload-hz beside --flood-boats boats, against their unloaded run.
+// --two-servers: the same fleets again against two servers on two regions (split at the median x of the
+// scans' priors, --workers / 2 threads each), and the ratio two / one. CPU: the servers' user + system time
+// over each fleet's run, in cores.
 #include <malloc.h>
 #include <unistd.h>
 
@@ -17,11 +20,14 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <iterator>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "rivermap/relocalization.h"
+#include "rivermap/status.h"
 #include "shared/core/child_process.hpp"
 #include "shared/dds/service_topics.hpp"
 #include "shared/dataset/pass_dataset.hpp"
@@ -54,6 +60,7 @@ struct Row {
   double offered_per_s = 0.0, answered_per_s = 0.0, p50_ms = 0.0, p99_ms = 0.0;
   std::map<int, std::size_t> by_status;
   std::size_t lost = 0;
+  double server_cpu_cores = 0.0;  ///< all servers' CPU time over the run / its duration
   // The flooding boat, when there is one (not in the figures above)
   std::size_t flood_sent = 0, flood_answered = 0, flood_throttle_notices = 0;
 };
@@ -63,7 +70,24 @@ struct BenchSettings {
   std::size_t workers = 2;
   double upload_hz = 1.0;
   std::vector<std::string> server_args;  ///< more rivermap-server options
+  std::vector<std::string> regions;      ///< one server per region (--region X0:Y0:X1:Y1); empty: one server, whole map
 };
+
+// User + system CPU seconds of a process so far (/proc/<pid>/stat), or 0 when unreadable.
+double cpuSecondsOf(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) return 0.0;
+  std::istringstream fields(text.substr(close + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {  // fields 14 and 15: utime, stime in clock ticks
+    if (i == 14) utime = std::stod(field);
+    if (i == 15) stime = std::stod(field);
+  }
+  return (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
 
 // One rivermap-server (plain or secure) and the bench's participant, whose writers upload as the boats.
 class ServiceBench {
@@ -74,33 +98,46 @@ class ServiceBench {
     const std::string tag = "rivermap-bench-service-" + std::to_string(::getpid()) + (bench_identity.empty() ? "" : "-secure");
     ::setenv("RIVERMAP_DDS_TAG", tag.c_str(), 1);
     const std::string profile = RIVERMAP_SOURCE_DIR "/deploy/dds/loopback.xml";
-    std::vector<std::string> argv{std::string(RIVERMAP_BIN_DIR) + "/rivermap-server", settings.map, "--dds-profile", profile,
-                                  "--workers", std::to_string(settings.workers), "-q"};
-    if (!server_identity.empty()) argv.insert(argv.end(), {"--security", server_identity.string()});
-    argv.insert(argv.end(), settings.server_args.begin(), settings.server_args.end());
-    server_ = std::make_unique<rivermap::ChildProcess>(argv, std::vector<std::pair<std::string, std::string>>{{"RIVERMAP_DDS_TAG", tag}});
+    const std::vector<std::string> regions = settings.regions.empty() ? std::vector<std::string>{""} : settings.regions;
+    const std::size_t workers = std::max<std::size_t>(1, settings.workers / regions.size());
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      std::vector<std::string> argv{std::string(RIVERMAP_BIN_DIR) + "/rivermap-server", settings.map, "--dds-profile", profile,
+                                    "--workers", std::to_string(workers), "-q", "--server-id", "bench-server-" + std::to_string(r)};
+      if (!regions[r].empty()) argv.insert(argv.end(), {"--region", regions[r]});
+      if (!server_identity.empty()) argv.insert(argv.end(), {"--security", server_identity.string()});
+      argv.insert(argv.end(), settings.server_args.begin(), settings.server_args.end());
+      servers_.push_back(
+          std::make_unique<rivermap::ChildProcess>(argv, std::vector<std::pair<std::string, std::string>>{{"RIVERMAP_DDS_TAG", tag}}));
+    }
     participant_ = std::make_unique<rivermap::dds::Participant>(0, rivermap::dds::loadProfile(profile), bench_identity);
     reader_ = participant_->createReader(rivermap::dds::Topic::kCorrection, rivermap::dds::kEveryBoatPartition);
     status_reader_ = participant_->createReader(rivermap::dds::Topic::kServerStatus, rivermap::dds::kFleetPartition);
   }
   ~ServiceBench() {
     participant_.reset();
-    server_->signal(SIGTERM);
-    server_->wait(15s);
+    for (auto& server : servers_) server->signal(SIGTERM);
+    for (auto& server : servers_) server->wait(15s);
   }
 
+  /// True once every server has published its status.
   bool waitForServer() {
     void* samples[1] = {nullptr};
     dds_sample_info_t info;
+    std::set<std::string> up;
     for (const auto until = Clock::now() + 30s; Clock::now() < until; std::this_thread::sleep_for(50ms)) {
       while (dds_take(status_reader_, samples, &info, 1, 1) > 0) {
-        const bool up = info.valid_data;
+        if (info.valid_data) up.insert(static_cast<const rivermap_msg_ServerStatus*>(samples[0])->server_id);
         dds_return_loan(status_reader_, samples, 1);
         samples[0] = nullptr;
-        if (up) return true;
       }
+      if (up.size() >= servers_.size()) return true;
     }
     return false;
+  }
+  double serversCpuSeconds() const {
+    double total = 0.0;
+    for (const auto& server : servers_) total += cpuSecondsOf(server->pid());
+    return total;
   }
   /// Every boat's writer before the clock starts: a writer made later would miss its first uploads.
   void prepareBoats(std::size_t boats) {
@@ -116,6 +153,7 @@ class ServiceBench {
     in_flight_.clear();
     latency_ms_.clear();
     std::size_t offered = 0;
+    const double cpu_start_s = serversCpuSeconds();
     const auto start = Clock::now();
     const auto end = start + std::chrono::duration<double>(seconds);
     const double period_s = 1.0 / settings_.upload_hz, flood_period_s = period_s / 100.0;
@@ -139,6 +177,7 @@ class ServiceBench {
     for (const auto grace = Clock::now() + 5s; !in_flight_.empty() && Clock::now() < grace; std::this_thread::sleep_for(5ms))
       drain(row);
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    row.server_cpu_cores = (serversCpuSeconds() - cpu_start_s) / elapsed;
     std::size_t answered = 0;
     for (const auto& [status, count] : row.by_status) answered += count;
     row.offered_per_s = static_cast<double>(offered) / seconds;
@@ -153,7 +192,7 @@ class ServiceBench {
   std::size_t uploadsSent() const { return uploads_sent_; }
   /// The server's resident memory now and at its peak [MiB] (/proc), or -1 when unreadable.
   std::pair<double, double> serverMemoryMib() const {
-    std::ifstream status("/proc/" + std::to_string(server_->pid()) + "/status");
+    std::ifstream status("/proc/" + std::to_string(servers_.front()->pid()) + "/status");
     double rss_kib = -1.0, peak_kib = -1.0;
     for (std::string line; std::getline(status, line);) {
       if (line.rfind("VmRSS:", 0) == 0) rss_kib = std::stod(line.substr(6));
@@ -215,7 +254,7 @@ class ServiceBench {
   BenchSettings settings_;
   const std::vector<Scan>& pool_;
   rivermap::dds::Matrix6d covariance_;
-  std::unique_ptr<rivermap::ChildProcess> server_;
+  std::vector<std::unique_ptr<rivermap::ChildProcess>> servers_;
   std::unique_ptr<rivermap::dds::Participant> participant_;
   dds_entity_t reader_ = 0, status_reader_ = 0;
   std::map<std::string, dds_entity_t> writers_;
@@ -226,15 +265,15 @@ class ServiceBench {
 };
 
 void printHeader() {
-  std::printf("%6s %10s %10s %10s %8s %8s %8s %8s %10s %10s\n", "boats", "offered/s", "answered/s", "ok", "degen.", "fail",
-              "busy", "lost", "p50 [ms]", "p99 [ms]");
+  std::printf("%6s %10s %10s %10s %8s %8s %8s %8s %10s %10s %6s\n", "boats", "offered/s", "answered/s", "ok", "degen.", "fail",
+              "busy", "lost", "p50 [ms]", "p99 [ms]", "CPU");
 }
 
 void printRow(Row& r) {
-  std::printf("%6zu %10.1f %10.1f %10zu %8zu %8zu %8zu %8zu %10.1f %10.1f\n", r.boats, r.offered_per_s, r.answered_per_s,
+  std::printf("%6zu %10.1f %10.1f %10zu %8zu %8zu %8zu %8zu %10.1f %10.1f %6.2f\n", r.boats, r.offered_per_s, r.answered_per_s,
               r.by_status[rivermap_msg_CORRECTION_OK], r.by_status[rivermap_msg_CORRECTION_DEGENERATE],
               r.by_status[rivermap_msg_CORRECTION_FAILED] + r.by_status[rivermap_msg_CORRECTION_NO_MAP],
-              r.by_status[rivermap_msg_CORRECTION_BUSY], r.lost, r.p50_ms, r.p99_ms);
+              r.by_status[rivermap_msg_CORRECTION_BUSY], r.lost, r.p50_ms, r.p99_ms, r.server_cpu_cores);
   std::fflush(stdout);
 }
 
@@ -266,15 +305,16 @@ double ratio(double a, double b) { return b > 0.0 ? a / b : 0.0; }
 int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
-  CLI::App app{"bench_service: relocalizations per second one rivermap-server sustains for 1, 10 and 50 boats, with\n"
-               "latency p50 / p99 and the bytes per upload and per correction; --secure: the same with DDS Security,\n"
-               "and the ratio; --flood: one boat at 100x the rate beside the others. Example:\n"
+  CLI::App app{"bench_service: relocalizations per second one rivermap-server sustains for 1, 10, 50 and 200 boats, with\n"
+               "latency p50 / p99, the servers' CPU and the bytes per upload and per correction; --secure: the same with DDS\n"
+               "Security, and the ratio; --two-servers: two servers on two regions, and the ratio; --flood: one boat at 100x\n"
+               "the rate beside the others. Example:\n"
                "  build/bin/bench_service --map out/demo/map_gt --pass out/demo/navigation --secure --flood"};
-  std::string pass_dir, fleets = "1,10,50";
+  std::string pass_dir, fleets = "1,10,50,200";
   BenchSettings settings;
   double seconds = 20.0, prior_sigma_m = 0.5;
   std::size_t scans = 60, flood_boats = 10;
-  bool secure = false, flood = false;
+  bool secure = false, flood = false, two_servers = false;
   app.add_option("--map", settings.map, "map folder")->required();
   app.add_option("--pass", pass_dir, "pass whose sweeps (and ground truth, for the priors) the boats upload")->required();
   app.add_option("--fleets", fleets, "comma-separated fleet sizes")->capture_default_str();
@@ -286,6 +326,7 @@ int main(int argc, char** argv) {
   app.add_flag("--secure", secure, "also run every fleet against a server with DDS Security, and print secure / plain");
   app.add_flag("--flood", flood, "also run --flood-boats boats with and without one more boat at 100x --upload-hz");
   app.add_option("--flood-boats", flood_boats, "boats beside the flooding one")->capture_default_str();
+  app.add_flag("--two-servers", two_servers, "also run every fleet against two servers on two regions (--workers / 2 each), and print two / one");
   CLI11_PARSE(app, argc, argv);
 
   const auto pass = rivermap::dataset::PassDataset::open(pass_dir);
@@ -325,7 +366,7 @@ int main(int argc, char** argv) {
               settings.map.c_str(), pass_dir.c_str(), pool.size(), prior_sigma_m, sigma_yaw * 180.0 / M_PI, settings.workers,
               settings.upload_hz);
   std::printf("allocator: glibc, M_MMAP_THRESHOLD=256MiB M_TRIM_THRESHOLD=512MiB (bench); the server sets 64MiB / 256MiB\n");
-  std::vector<Row> plain_rows, secure_rows;
+  std::vector<Row> plain_rows, secure_rows, two_rows;
   Row unloaded, flooded;
   std::pair<double, double> memory_before_flood{-1, -1}, memory_after_flood{-1, -1};
   std::size_t uploads_sent = 0, upload_bytes = 0;
@@ -371,6 +412,25 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < sizes.size(); ++i)
       std::printf("%6zu %12.2f %10.2f %10.2f\n", sizes[i], ratio(secure_rows[i].answered_per_s, plain_rows[i].answered_per_s),
                   ratio(secure_rows[i].p50_ms, plain_rows[i].p50_ms), ratio(secure_rows[i].p99_ms, plain_rows[i].p99_ms));
+  }
+  if (two_servers) {
+    std::vector<double> xs;
+    for (const auto& scan : pool) xs.push_back(scan.T_map_sensor.translation().x());
+    std::nth_element(xs.begin(), xs.begin() + static_cast<std::ptrdiff_t>(xs.size() / 2), xs.end());
+    const std::string split = std::to_string(xs[xs.size() / 2]);
+    BenchSettings two = settings;
+    two.regions = {"-1e7:-1e7:" + split + ":1e7", split + ":-1e7:1e7:1e7"};
+    {
+      ServiceBench bench(two, pool, covariance, {}, {});
+      const std::string title = "two servers (plain DDS), regions x < " + split + " m and x >= " + split + " m, --workers " +
+                                std::to_string(std::max<std::size_t>(1, settings.workers / 2)) + " each";
+      if (!runFleets(bench, title.c_str(), two_rows)) return 1;
+    }
+    std::printf("\ntwo servers / one, same run\n%6s %12s %10s %10s %8s\n", "boats", "answered/s", "p50", "p99", "busy");
+    for (std::size_t i = 0; i < sizes.size(); ++i)
+      std::printf("%6zu %12.2f %10.2f %10.2f %4zu/%-4zu\n", sizes[i], ratio(two_rows[i].answered_per_s, plain_rows[i].answered_per_s),
+                  ratio(two_rows[i].p50_ms, plain_rows[i].p50_ms), ratio(two_rows[i].p99_ms, plain_rows[i].p99_ms),
+                  two_rows[i].by_status[rivermap_msg_CORRECTION_BUSY], plain_rows[i].by_status[rivermap_msg_CORRECTION_BUSY]);
   }
   if (flood) {
     std::printf("\nflood (plain DDS): %zu boats at %.2f uploads/s, then the same with one more boat at %.0f uploads/s\n",

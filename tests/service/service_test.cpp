@@ -35,11 +35,11 @@ class ServiceFixture : public test::TempDirTest {
     tag_ = std::string("rivermap-service-") + info->name() + "-" + std::to_string(::getpid());
     ::setenv("RIVERMAP_DDS_TAG", tag_.c_str(), 1);
   }
-  std::unique_ptr<ChildProcess> startServer(const std::vector<std::string>& extra = {}) {
+  std::unique_ptr<ChildProcess> startServer(const std::vector<std::string>& extra = {}, const std::string& log = "server.log") {
     std::vector<std::string> argv{kServer, path("map").string(), "--dds-profile", kProfile, "--workers", "1"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<ChildProcess>(argv, std::vector<std::pair<std::string, std::string>>{{"RIVERMAP_DDS_TAG", tag_}},
-                                                path("server.log").string());
+                                                path(log).string());
   }
   link::ShoreLinkConfig boat(const std::string& id) const {
     link::ShoreLinkConfig config;
@@ -213,10 +213,58 @@ TEST_F(service_server, ABoatFetchesOnlyTheTilesItLacksAndAfterARebuildOnlyTheCha
   EXPECT_EQ(reopened.held().at({2, 1}), 2u);
 }
 
+// Two servers on the same map, each answering one region (x below / from 75 m); a boat sailing along x from
+// 10 to 140 m uploads every 10 m and waits for each answer: every upload is answered exactly once, by the
+// server of the region its prior lies in, with no gap at the border.
+TEST_F(service_server, ABoatCrossingFromOneRegionToTheNextKeepsGettingCorrections) {
+  test::writeSyntheticMap(path("map"));
+  auto west = startServer({"--region", "-1000:-1000:75:1000", "--max-upload-hz", "100", "--server-id", "west"}, "west.log");
+  auto east = startServer({"--region", "75:-1000:1000:1000", "--max-upload-hz", "100", "--server-id", "east"}, "east.log");
+  link::ShoreLink link(boat("boat-1"));
+  ASSERT_TRUE(waitForServer(link));
+  std::this_thread::sleep_for(1500ms);  // both servers' readers matched
+  std::map<std::uint32_t, int> answers;  // request id -> answers received
+  std::uint32_t request = 0;
+  for (double x = 10.0; x <= 140.0; x += 10.0) {
+    ++request;
+    ASSERT_TRUE(link.upload(request, 1000.0 + x, Eigen::Isometry3d(Eigen::Translation3d(x, 25.0, 1.8)), dds::Matrix6d::Identity() * 0.01,
+                            wallScan()));
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    while (answers[request] == 0 && std::chrono::steady_clock::now() < until) {
+      for (const auto& c : link.takeCorrections()) {
+        EXPECT_NE(c.status, rivermap_msg_CORRECTION_REJECTED) << c.reason;
+        EXPECT_NE(c.status, rivermap_msg_CORRECTION_BUSY);
+        ++answers[c.request_id];
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    EXPECT_EQ(answers[request], 1) << "upload at x = " << x << " m not answered";
+  }
+  std::this_thread::sleep_for(1s);  // a second answer to any of them would arrive by now
+  for (const auto& c : link.takeCorrections()) ++answers[c.request_id];
+  for (const auto& [id, count] : answers) EXPECT_EQ(count, 1) << "request " << id;
+  west->signal(SIGTERM);
+  east->signal(SIGTERM);
+  ASSERT_EQ(west->wait(10s), 0);
+  ASSERT_EQ(east->wait(10s), 0);
+  // x = 10..70 (7 uploads) is the west's, 80..140 (7) the east's; each saw the other's 7 and left them.
+  const std::string west_log = io::readFile(path("west.log")), east_log = io::readFile(path("east.log"));
+  EXPECT_CONTAINS(west_log, "stopped: 7 answered");
+  EXPECT_CONTAINS(east_log, "stopped: 7 answered");
+  EXPECT_CONTAINS(west_log, "7 another region's");
+  EXPECT_CONTAINS(east_log, "7 another region's");
+}
+
 TEST_F(service_server, AMissingMapFolderIsNamedAndTheServerExitsNonZero) {
   auto server = startServer();
   EXPECT_EQ(server->wait(10s), 1);
   EXPECT_CONTAINS(io::readFile(path("server.log")), "map.json");
+  test::writeSyntheticMap(path("map"));
+  for (const std::string& bad : {"1:2:3", "5:0:1:10", "a:0:1:1"}) {
+    auto refused = startServer({"--region", bad}, "region.log");
+    EXPECT_EQ(refused->wait(10s), 1) << bad;
+    EXPECT_CONTAINS(io::readFile(path("region.log")), "--region '" + bad + "'");
+  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "server/service/service_region.hpp"
 #include "server/service/shore_server.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/dds/dds_profile.hpp"
@@ -54,6 +55,10 @@ int main(int argc, char** argv) {
   app.add_option("--boats", boats, "comma-separated boat ids served (others are rejected); default: any boat");
   app.add_option("--memory-budget-mb", budget_mb, "memory for loaded tiles; least recently used tiles leave")
       ->capture_default_str();
+  std::string region;
+  app.add_option("--region", region,
+                 "X0:Y0:X1:Y1 [m, map frame]: answer only uploads whose prior (and tile requests whose centre) lies in "
+                 "[X0, X1) x [Y0, Y1); another server answers the rest (docs/service.md, Regions). Default: the whole map");
   app.add_option("--prefetch-seconds", config.prefetch.lookahead_s,
                  "load the tiles a boat reaches within this many seconds at its speed before it asks (0: off)")
       ->capture_default_str();
@@ -70,6 +75,7 @@ int main(int argc, char** argv) {
     for (std::string boat; std::getline(list, boat, ',');)
       if (!boat.empty()) config.boats.insert(boat);
     config.tiles.memory_budget_bytes = budget_mb * 1024 * 1024;
+    if (!region.empty()) config.region = rivermap::service::parseServiceRegion(region);
     rivermap::service::ShoreServer server(config);
     std::size_t stored = 0;
     for (const auto& tile : server.manifest().tiles) stored += tile.search.empty() ? 0 : 1;
@@ -78,6 +84,8 @@ int main(int argc, char** argv) {
                    config.map_folder.string().c_str(), server.manifest().map_version, server.manifest().tiles.size(), stored,
                    stored < server.manifest().tiles.size() ? ": the others are built on first use; `rivermap-map index` stores them" : "",
                    config.workers, static_cast<int>(config.domain_id), config.security_folder.empty() ? "" : ", DDS Security");
+    if (!quiet && config.region.bounded)
+      std::fprintf(stderr, "rivermap-server: region %s (the rest is another server's)\n", rivermap::service::describe(config.region).c_str());
     rivermap::systemd::Notifier systemd;  // under systemd (Type=notify): ready once the map is loaded, then the watchdog
     systemd.ready("serving " + config.map_folder.string());
     server.run(g_stop, [&](double now_s) { systemd.alive(now_s); });
@@ -86,11 +94,12 @@ int main(int argc, char** argv) {
     if (!quiet)
       std::fprintf(stderr,
                    "rivermap-server: stopped: %llu answered (%llu ok), %llu rejected (%llu busy), %llu tile requests, "
-                   "%llu chunks, %llu dropped from another boat's partition, %llu throttled\n",
+                   "%llu chunks, %llu dropped from another boat's partition, %llu throttled, %llu another region's\n",
                    static_cast<unsigned long long>(c.answered), static_cast<unsigned long long>(c.ok),
                    static_cast<unsigned long long>(c.rejected), static_cast<unsigned long long>(c.busy),
                    static_cast<unsigned long long>(c.tile_requests), static_cast<unsigned long long>(c.chunks_sent),
-                   static_cast<unsigned long long>(c.wrong_partition), static_cast<unsigned long long>(c.throttled));
+                   static_cast<unsigned long long>(c.wrong_partition), static_cast<unsigned long long>(c.throttled),
+                   static_cast<unsigned long long>(c.other_region));
     const auto t = server.tileStats();
     if (!quiet)
       std::fprintf(stderr, "rivermap-server: tiles: %zu loads (%zu stored search structures read, %zu built), %.0f ms loading in all; "

@@ -65,6 +65,11 @@ ShoreServer::ShoreServer(ShoreServerConfig config)
   queue_ = std::make_unique<WorkQueue<Job>>(workers, config_.queue_capacity,
                                             [this](Job& job, std::size_t worker) { relocalize(job, worker); });
   started_s_ = steadySeconds();
+  if (!config_.standby_for.empty()) {  // standing by from the start: the active server has the timeout to show up
+    active_status_reader_ = participant_.createReader(dds::Topic::kServerStatus, dds::kFleetPartition);
+    active_seen_s_ = started_s_;
+    answering_ = false;
+  }
   publishCatalog();
 }
 
@@ -168,6 +173,11 @@ void ShoreServer::takeUploads(double now_s) {
       if (!infos[i].valid_data) continue;
       const auto& upload = *static_cast<const rivermap_msg_ScanUpload*>(samples[i]);
       if (!fromItsOwnPartition(upload_senders_, infos[i], dds::fromBounded(upload.boat_id), "upload")) continue;
+      if (!answering_) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++counters_.standing_by;
+        continue;
+      }
       const std::string problem = dds::validateUpload(upload);
       if (!problem.empty()) {
         reject(upload.boat_id, upload.request_id, upload.scan_stamp, rivermap_msg_CORRECTION_REJECTED,
@@ -260,6 +270,11 @@ void ShoreServer::takeTileRequests() {
       const auto& request = *static_cast<const rivermap_msg_TileRequest*>(samples[i]);
       if (!fromItsOwnPartition(tile_request_senders_, infos[i], dds::fromBounded(request.boat_id), "tile request")) continue;
       if (!inOurRegion(Eigen::Vector2d(request.center_m[0], request.center_m[1]))) continue;
+      if (!answering_) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++counters_.standing_by;
+        continue;
+      }
       answerTileRequest(request);
     }
     dds_return_loan(tile_request_reader_, samples, n);
@@ -354,11 +369,34 @@ void ShoreServer::publishStatus(double now_s) {
   for (const auto& entry : fleet) dds_write(fleet_writer_, &entry);
 }
 
+bool ShoreServer::watchActive(double now_s) {
+  if (config_.standby_for.empty()) return true;
+  void* samples[kMaxTakes] = {nullptr};
+  dds_sample_info_t infos[kMaxTakes];
+  for (int n = 0; (n = dds_take(active_status_reader_, samples, infos, kMaxTakes, kMaxTakes)) > 0;) {
+    for (int i = 0; i < n; ++i)
+      if (infos[i].valid_data && dds::fromBounded(static_cast<const rivermap_msg_ServerStatus*>(samples[i])->server_id) == config_.standby_for)
+        active_seen_s_ = now_s;
+    dds_return_loan(active_status_reader_, samples, n);
+  }
+  const bool answer = now_s - active_seen_s_ >= config_.standby_timeout_s;
+  if (answer && !answering_) {
+    std::fprintf(stderr, "rivermap-server: taking over from '%s': no status from it for %.1f s\n", config_.standby_for.c_str(),
+                 now_s - active_seen_s_);
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.takeovers;
+  } else if (!answer && answering_) {
+    std::fprintf(stderr, "rivermap-server: '%s' is back: standing by\n", config_.standby_for.c_str());
+  }
+  return answer;
+}
+
 void ShoreServer::run(const std::atomic<bool>& stop, const std::function<void(double)>& on_tick) {
   double next_status_s = 0.0;
   while (!stop.load()) {
     dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(100));
     const double now_s = steadySeconds();
+    answering_ = watchActive(now_s);
     takeUploads(now_s);
     takeTileRequests();
     if (now_s >= next_status_s) {

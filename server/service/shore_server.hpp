@@ -41,6 +41,10 @@ struct ShoreServerConfig {
   std::size_t queue_capacity = 32;
   std::set<std::string> boats;   ///< boats served; empty: any boat
   ServiceRegion region;          ///< uploads and tile requests answered: those whose prior / centre lies in it
+  /// A standby: the server_id of the server it stands in for. It answers nothing while that server's status
+  /// arrives, and everything of its region from standby_timeout_s after the last one (docs/service.md).
+  std::string standby_for;
+  double standby_timeout_s = 3.0;
   UploadThrottleConfig throttle; ///< per-boat upload rate
   double status_period_s = 1.0;
   map_store::TileStoreConfig tiles;
@@ -53,6 +57,8 @@ struct ShoreServerCounters {
   std::uint64_t wrong_partition = 0;  ///< samples dropped: their boat_id is not their partition's boat
   std::uint64_t throttled = 0;        ///< uploads dropped: over their boat's rate
   std::uint64_t other_region = 0;     ///< uploads and tile requests left to another region's server
+  std::uint64_t standing_by = 0;      ///< uploads and tile requests left to the active server (a standby)
+  std::uint64_t takeovers = 0;        ///< times a standby began answering
 };
 
 class ShoreServer {
@@ -83,6 +89,8 @@ class ShoreServer {
   void publishStatus(double now_s);
   void takeUploads(double now_s);
   void takeTileRequests();
+  /// A standby's watch of the active server: false while it is alive (its status is recent).
+  bool watchActive(double now_s);
   void answerTileRequest(const rivermap_msg_TileRequest& request);
   void sendTileFile(const TileFileToSend& file, dds_entity_t writer, rivermap_msg_TileChunk& message);
   void relocalize(Job& job, std::size_t worker);
@@ -100,7 +108,9 @@ class ShoreServer {
   StoreTileSource source_;
   TilePrefetcher prefetcher_;
   dds::Participant participant_;
-  dds_entity_t upload_reader_ = 0, tile_request_reader_ = 0;
+  dds_entity_t upload_reader_ = 0, tile_request_reader_ = 0, active_status_reader_ = 0;
+  double active_seen_s_ = 0.0;  ///< steady time of the active server's last status (a standby)
+  bool answering_ = true;       ///< false while a standby's active server is alive
   dds_entity_t catalog_writer_ = 0, server_status_writer_ = 0, fleet_writer_ = 0;
   BoatWriters boat_writers_;  ///< corrections and tile chunks, one partition per boat
   SenderPartitions upload_senders_, tile_request_senders_;

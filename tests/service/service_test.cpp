@@ -255,6 +255,59 @@ TEST_F(service_server, ABoatCrossingFromOneRegionToTheNextKeepsGettingCorrection
   EXPECT_CONTAINS(east_log, "7 another region's");
 }
 
+// An active server and a standby for it; a boat uploads every 200 ms. While the active one runs, the standby
+// answers nothing; after the active one is killed (SIGKILL: no goodbye), the standby answers within 5 s
+// (its timeout is 2 s; the gap is measured and printed), and every upload is answered at most once.
+TEST_F(service_server, AStandbyTakesOverWithinFiveSecondsWhenTheActiveServerDies) {
+  test::writeSyntheticMap(path("map"));
+  auto active = startServer({"--server-id", "active", "--max-upload-hz", "100"}, "active.log");
+  auto standby = startServer({"--server-id", "standby", "--standby-for", "active", "--standby-timeout", "2", "--max-upload-hz", "100"},
+                             "standby.log");
+  link::ShoreLink link(boat("boat-1"));
+  ASSERT_TRUE(waitForServer(link));
+  std::this_thread::sleep_for(1500ms);
+  std::map<std::uint32_t, int> answers;
+  std::uint32_t request = 0;
+  auto sailFor = [&](std::chrono::milliseconds duration) {  // one upload every 200 ms, answers collected
+    for (const auto until = std::chrono::steady_clock::now() + duration; std::chrono::steady_clock::now() < until;) {
+      ASSERT_TRUE(link.upload(++request, 1000.0 + request, Eigen::Isometry3d(Eigen::Translation3d(25.0, 25.0, 1.8)),
+                              dds::Matrix6d::Identity() * 0.01, wallScan()));
+      const auto next = std::chrono::steady_clock::now() + 200ms;
+      while (std::chrono::steady_clock::now() < next) {
+        for (const auto& c : link.takeCorrections()) ++answers[c.request_id];
+        std::this_thread::sleep_for(10ms);
+      }
+    }
+  };
+  sailFor(3s);
+  const std::uint32_t last_before_kill = request;
+  std::size_t answered_before = answers.size();
+  EXPECT_GE(answered_before, 10u);
+  active->signal(SIGKILL);
+  const auto killed = std::chrono::steady_clock::now();
+  active->wait(5s);
+  // Sail on until an upload made after the kill is answered (by the standby), at most 10 s.
+  double takeover_s = -1.0;
+  for (const auto until = killed + 10s; takeover_s < 0.0 && std::chrono::steady_clock::now() < until;) {
+    sailFor(200ms);
+    for (const auto& [id, count] : answers)
+      if (id > last_before_kill + 1 && count > 0) {
+        takeover_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+        break;
+      }
+  }
+  std::printf("standby took over %.2f s after the active server was killed\n", takeover_s);
+  ASSERT_GT(takeover_s, 0.0) << "the standby never answered";
+  EXPECT_LE(takeover_s, 5.0);
+  sailFor(1s);
+  for (const auto& [id, count] : answers) EXPECT_LE(count, 1) << "request " << id << " answered twice";
+  standby->signal(SIGTERM);
+  ASSERT_EQ(standby->wait(10s), 0);
+  const std::string log = io::readFile(path("standby.log"));
+  EXPECT_CONTAINS(log, "taking over from 'active'");
+  EXPECT_CONTAINS(log, "1 takeovers");
+}
+
 TEST_F(service_server, AMissingMapFolderIsNamedAndTheServerExitsNonZero) {
   auto server = startServer();
   EXPECT_EQ(server->wait(10s), 1);

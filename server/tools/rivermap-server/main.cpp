@@ -59,6 +59,12 @@ int main(int argc, char** argv) {
   app.add_option("--region", region,
                  "X0:Y0:X1:Y1 [m, map frame]: answer only uploads whose prior (and tile requests whose centre) lies in "
                  "[X0, X1) x [Y0, Y1); another server answers the rest (docs/service.md, Regions). Default: the whole map");
+  app.add_option("--standby-for", config.standby_for,
+                 "stand in for the server of this --server-id: answer nothing while its status arrives, everything (of "
+                 "--region) from --standby-timeout after its last one, and stand by again when it is back");
+  app.add_option("--standby-timeout", config.standby_timeout_s, "seconds without the active server's status before a standby answers")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 60.0));
   app.add_option("--prefetch-seconds", config.prefetch.lookahead_s,
                  "load the tiles a boat reaches within this many seconds at its speed before it asks (0: off)")
       ->capture_default_str();
@@ -84,6 +90,9 @@ int main(int argc, char** argv) {
                    config.map_folder.string().c_str(), server.manifest().map_version, server.manifest().tiles.size(), stored,
                    stored < server.manifest().tiles.size() ? ": the others are built on first use; `rivermap-map index` stores them" : "",
                    config.workers, static_cast<int>(config.domain_id), config.security_folder.empty() ? "" : ", DDS Security");
+    if (!quiet && !config.standby_for.empty())
+      std::fprintf(stderr, "rivermap-server: standing by for '%s' (taking over %.1f s after its last status)\n",
+                   config.standby_for.c_str(), config.standby_timeout_s);
     if (!quiet && config.region.bounded)
       std::fprintf(stderr, "rivermap-server: region %s (the rest is another server's)\n", rivermap::service::describe(config.region).c_str());
     rivermap::systemd::Notifier systemd;  // under systemd (Type=notify): ready once the map is loaded, then the watchdog
@@ -94,12 +103,14 @@ int main(int argc, char** argv) {
     if (!quiet)
       std::fprintf(stderr,
                    "rivermap-server: stopped: %llu answered (%llu ok), %llu rejected (%llu busy), %llu tile requests, "
-                   "%llu chunks, %llu dropped from another boat's partition, %llu throttled, %llu another region's\n",
+                   "%llu chunks, %llu dropped from another boat's partition, %llu throttled, %llu another region's, "
+                   "%llu left to the active server, %llu takeovers\n",
                    static_cast<unsigned long long>(c.answered), static_cast<unsigned long long>(c.ok),
                    static_cast<unsigned long long>(c.rejected), static_cast<unsigned long long>(c.busy),
                    static_cast<unsigned long long>(c.tile_requests), static_cast<unsigned long long>(c.chunks_sent),
                    static_cast<unsigned long long>(c.wrong_partition), static_cast<unsigned long long>(c.throttled),
-                   static_cast<unsigned long long>(c.other_region));
+                   static_cast<unsigned long long>(c.other_region), static_cast<unsigned long long>(c.standing_by),
+                   static_cast<unsigned long long>(c.takeovers));
     const auto t = server.tileStats();
     if (!quiet)
       std::fprintf(stderr, "rivermap-server: tiles: %zu loads (%zu stored search structures read, %zu built), %.0f ms loading in all; "

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace rivermap::map_store {
 
@@ -112,6 +113,8 @@ TileLikelihoodGrid TileLikelihoodGrid::read(BinaryReader& in) {
     level.origin_y = in.get<std::int64_t>("grid.level.origin_y");
     level.width = in.get<std::int64_t>("grid.level.width");
     if (level.width < 0 || level.width > (1 << 15)) in.fail("grid.level.width", "is out of range");
+    constexpr std::int64_t kMaxCell = std::int64_t{1} << 40;  // no overflow in at()'s subtraction
+    if (std::abs(level.origin_x) > kMaxCell || std::abs(level.origin_y) > kMaxCell) in.fail("grid.level.origin_x", "or origin_y is out of range");
     level.cells = in.getVector<std::uint8_t>("grid.level.cells", std::uint64_t{1} << 30);
     if (level.cells.size() != static_cast<std::size_t>(level.width * level.width)) in.fail("grid.level.cells", "do not fill width x width");
     grid.levels_.push_back(std::move(level));

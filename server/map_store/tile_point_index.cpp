@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -268,6 +269,9 @@ TilePointIndex TilePointIndex::read(BinaryReader& in) {
   index.cells_ = in.getVector<Cell>("points.cells", kMaxElements);
   index.points_ = in.getVector<Eigen::Vector3f>("points.points", kMaxElements);
   index.normals_ = in.getVector<Eigen::Vector3f>("points.normals", kMaxElements);
+  constexpr std::int64_t kMaxVoxelIndex = std::int64_t{1} << 30;  // 1e9 voxels from the map origin: no overflow in lookups
+  if (std::abs(index.origin_x_) > kMaxVoxelIndex || std::abs(index.origin_y_) > kMaxVoxelIndex)
+    in.fail("points.origin_x", "or origin_y is out of range");
   if (index.columns_x_ < 0 || index.columns_y_ < 0 || index.columns_x_ > (1 << 21) || index.columns_y_ > (1 << 21) ||
       static_cast<std::uint64_t>(index.columns_x_ * index.columns_y_) != index.columns_.size())
     in.fail("points.columns", "does not match columns_x x columns_y");

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -143,7 +144,11 @@ WriteSummary writeMapFolder(const fs::path& folder_in, const BuiltMap& built) {
                     old->tile_size_m != manifest.tile_size_m;
   if (!summary.changed) {
     summary.map_version = old->map_version;
-    return summary;  // the staging folder goes; the map stays byte for byte as it was
+    // The staging folder goes; the map stays byte for byte as it was, unless it was built before tiles
+    // carried their search structures: those are added in place (same version: the tiles did not change).
+    const bool unindexed = std::any_of(old->tiles.begin(), old->tiles.end(), [](const map::TileEntry& t) { return t.search.empty(); });
+    if (unindexed) map_store::indexMapFolder(target, search_config);
+    return summary;
   }
   manifest.map_version = old ? old->map_version + 1 : 1;
   summary.map_version = manifest.map_version;

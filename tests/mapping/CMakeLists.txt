@@ -72,7 +72,8 @@ set_tests_properties(mapping_cli_other_projection PROPERTIES FIXTURES_REQUIRED o
   PASS_REGULAR_EXPRESSION "map.json: the map is in another frame \\(jprcs zone 9.*refusing to rebuild")
 add_test(NAME mapping_cli_info COMMAND rivermap-map info "${_maps}/tiny_gt" --verify)
 set_tests_properties(mapping_cli_info PROPERTIES FIXTURES_REQUIRED mapping_maps
-  PASS_REGULAR_EXPRESSION "trajectory ground-truth.*all [0-9]+ tiles match their SHA-256")
+  PASS_REGULAR_EXPRESSION "trajectory ground-truth.*all [0-9]+ tiles match their SHA-256"
+  FAIL_REGULAR_EXPRESSION "builds the others on first use")  # build stores every tile's search structures
 add_test(NAME mapping_cli_accuracy COMMAND rivermap-map accuracy "${_maps}/tiny_gt" --tiles 3)
 set_tests_properties(mapping_cli_accuracy PROPERTIES FIXTURES_REQUIRED mapping_maps
   PASS_REGULAR_EXPRESSION "all +[0-9]+ +0\\.0[0-9]+ +0\\.00[0-4]")

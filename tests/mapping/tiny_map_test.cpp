@@ -249,13 +249,15 @@ TEST_F(mapping_tiny_rebuild, SameInputKeepsEveryFileAndVersion) {
   const fs::path folder = copyOfGroundTruthMap();
   const auto before = filesOf(folder);
   // 1 from a fresh build tree; more where the fixture map was rebuilt over an older one.
-  const long long version_before = map::readMapFolder(folder).map_version;
+  const map::MapManifest manifest_before = map::readMapFolder(folder);
+  const long long version_before = manifest_before.map_version;
   const MapBuildConfig config;
   const auto passes = openPasses({{kSurvey, "ground-truth"}}, config);
   const auto summary = writeMapFolder(folder, buildMap(passes, config));
   EXPECT_FALSE(summary.changed);
   EXPECT_EQ(summary.map_version, version_before);
-  EXPECT_EQ(summary.tiles_unchanged, before.size() / 2 - 1);  // PCD + .bt per tile, plus map.json and the YAML
+  EXPECT_EQ(summary.tiles_unchanged, manifest_before.tiles.size());
+  EXPECT_EQ(before.size(), 3 * manifest_before.tiles.size() + 2);  // PCD, .bt and .search per tile, map.json, the YAML
   EXPECT_EQ(filesOf(folder), before);  // byte for byte: the build is deterministic
 }
 

@@ -1,7 +1,7 @@
 # The shore service end to end: rivermap-server started by the tests as a separate process, boats in the
 # test process, real DDS on loopback with a discovery tag per test. Suites are named service_*.
 rivermap_gtest(test_service SOURCES service_test.cpp tile_cache_test.cpp DEPS rivermap::link rivermap::io)
-add_dependencies(test_service rivermap-server)
+add_dependencies(test_service rivermap-server rivermap-map)
 
 # The whole loop on tiny, three boats through rivermap-fleet (the navigation pass from its start, the
 # navigation pass from sweep 300, and the survey itself), each scored per section kind. Two maps of the

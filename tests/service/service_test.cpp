@@ -218,6 +218,10 @@ TEST_F(service_server, ABoatFetchesOnlyTheTilesItLacksAndAfterARebuildOnlyTheCha
 // server of the region its prior lies in, with no gap at the border.
 TEST_F(service_server, ABoatCrossingFromOneRegionToTheNextKeepsGettingCorrections) {
   test::writeSyntheticMap(path("map"));
+  {  // the map's search structures stored, as rivermap-map build writes them: no tile is built on the request path
+    ChildProcess index({std::string(RIVERMAP_BIN_DIR) + "/rivermap-map", "index", "-q", path("map").string()}, {}, path("index.log").string());
+    ASSERT_EQ(index.wait(60s), 0) << io::readFile(path("index.log"));
+  }
   auto west = startServer({"--region", "-1000:-1000:75:1000", "--max-upload-hz", "100", "--server-id", "west"}, "west.log");
   auto east = startServer({"--region", "75:-1000:1000:1000", "--max-upload-hz", "100", "--server-id", "east"}, "east.log");
   link::ShoreLink link(boat("boat-1"));
@@ -253,6 +257,9 @@ TEST_F(service_server, ABoatCrossingFromOneRegionToTheNextKeepsGettingCorrection
   EXPECT_CONTAINS(east_log, "stopped: 7 answered");
   EXPECT_CONTAINS(west_log, "7 another region's");
   EXPECT_CONTAINS(east_log, "7 another region's");
+  // Every tile either server loaded (the prefetcher's and the requests') was read, none built.
+  EXPECT_CONTAINS(west_log, "stored search structures read, 0 built");
+  EXPECT_CONTAINS(east_log, "stored search structures read, 0 built");
 }
 
 // An active server and a standby for it; a boat uploads every 200 ms. While the active one runs, the standby

@@ -16,6 +16,7 @@
 #include "shared/core/input_error.hpp"
 #include "shared/io/text_fields.hpp"
 #include "shared/map/map_folder.hpp"
+#include "shared/map/sha256.hpp"
 
 namespace {
 
@@ -130,12 +131,18 @@ int runInfo(const std::string& map, bool verify) {
                 p.pass.c_str(), p.scenario.c_str(), p.start_utc.c_str(), p.water_level_m, p.water_level_source.c_str(),
                 p.gauge_water_level_m, p.sweeps_used, p.sweeps_total,
                 p.trajectory.c_str(), 100 * p.gnss.fixed, 100 * p.gnss.float_, 100 * p.gnss.none);
+  std::size_t searchable = 0;
   for (const auto& t : m.tiles) {
     if (verify) rivermap::map::verifyTile(map, t);
-    std::printf("%-16s v%-4lld %8zu points  x %.1f..%.1f  y %.1f..%.1f  z %.2f..%.2f\n", rivermap::map::tileStem(t.id).c_str(),
+    if (verify && !t.search.empty() && rivermap::map::sha256FileHex(fs::path(map) / t.search) != t.search_sha256)
+      throw rivermap::InputError((fs::path(map) / t.search).string() + ": checksum mismatch with map.json's search_sha256 (rebuild it: rivermap-map index)");
+    searchable += t.search.empty() ? 0 : 1;
+    std::printf("%-16s v%-4lld %8zu points  x %.1f..%.1f  y %.1f..%.1f  z %.2f..%.2f%s\n", rivermap::map::tileStem(t.id).c_str(),
                 t.version, t.points, t.bounds_min_m.x(), t.bounds_max_m.x(), t.bounds_min_m.y(), t.bounds_max_m.y(),
-                t.bounds_min_m.z(), t.bounds_max_m.z());
+                t.bounds_min_m.z(), t.bounds_max_m.z(), t.search.empty() ? "" : "  +search");
   }
+  std::printf("%zu of %zu tiles have stored search structures%s\n", searchable, m.tiles.size(),
+              searchable < m.tiles.size() ? " (the server builds the others on first use; rivermap-map index stores them)" : "");
   if (verify) std::printf("all %zu tiles match their SHA-256\n", m.tiles.size());
   return 0;
 }
@@ -210,7 +217,7 @@ int main(int argc, char** argv) {
   bool verify = false;
   CLI::App* info = app.add_subcommand("info", "what a map folder holds");
   info->add_option("map", map, "map folder")->required();
-  info->add_flag("--verify", verify, "recompute every tile's SHA-256 and compare it with map.json");
+  info->add_flag("--verify", verify, "recompute every tile file's SHA-256 (PCD, .bt, stored search structures) and compare it with map.json");
 
   CLI::App* index = app.add_subcommand("index", "write every tile's search structures (tiles/*.search) into a map folder");
   index->footer(

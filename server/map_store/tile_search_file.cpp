@@ -52,7 +52,7 @@ struct Settings {
 
 }  // namespace
 
-void writeTileSearchFile(const std::filesystem::path& file, const MapTile& tile, const MapTileConfig& config) {
+std::string writeTileSearchFile(const std::filesystem::path& file, const MapTile& tile, const MapTileConfig& config) {
   BinaryWriter out;
   for (const char c : kMagic) out.put(c);
   out.put(kTileSearchFormatVersion);
@@ -62,6 +62,7 @@ void writeTileSearchFile(const std::filesystem::path& file, const MapTile& tile,
   tile.points().write(out);
   tile.grid().write(out);
   io::writeFileAtomically(file, out.bytes());
+  return map::sha256Hex(out.bytes());
 }
 
 std::shared_ptr<const MapTile> readTileSearchFile(const std::filesystem::path& file, map::TileId id, const MapTileGeometry& geometry,
@@ -93,8 +94,32 @@ void storeTileSearch(const std::filesystem::path& folder, map::TileEntry& entry,
                      const MapTileGeometry& geometry, const MapTileConfig& config) {
   const MapTile tile(entry.id, points_map, geometry, config);
   entry.search = map::tileSearchPath(entry.id);
-  writeTileSearchFile(folder / entry.search, tile, config);
-  entry.search_sha256 = map::sha256FileHex(folder / entry.search);
+  entry.search_sha256 = writeTileSearchFile(folder / entry.search, tile, config);
+}
+
+LoadedTile loadMapTile(const std::filesystem::path& folder, const map::TileEntry& entry, const MapTileGeometry& geometry,
+                       const MapTileConfig& config, bool verify_checksums) {
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  LoadedTile loaded;
+  auto start = Clock::now();
+  if (!entry.search.empty()) {
+    loaded.tile = readTileSearchFile(folder / entry.search, entry.id, geometry, config, verify_checksums ? entry.search_sha256 : std::string());
+    loaded.read_s = since(start);
+    if (loaded.tile) {
+      loaded.stored = true;
+      return loaded;
+    }
+    loaded.stale = true;
+  }
+  start = Clock::now();
+  if (verify_checksums) map::verifyTile(folder, entry);
+  const std::vector<Eigen::Vector3f> points = map::readTilePoints(folder, entry);
+  loaded.read_s += since(start);
+  start = Clock::now();
+  loaded.tile = std::make_shared<const MapTile>(entry.id, points, geometry, config);
+  loaded.build_s = since(start);
+  return loaded;
 }
 
 void indexMapFolder(const std::filesystem::path& folder, const MapTileConfig& config,

@@ -20,14 +20,27 @@ namespace rivermap::map_store {
 
 inline constexpr std::uint32_t kTileSearchFormatVersion = 1;
 
-/// Writes the file atomically (a temporary renamed into place).
-void writeTileSearchFile(const std::filesystem::path& file, const MapTile& tile, const MapTileConfig& config);
+/// Writes the file atomically (a temporary renamed into place); returns its SHA-256 (lowercase hex).
+std::string writeTileSearchFile(const std::filesystem::path& file, const MapTile& tile, const MapTileConfig& config);
 
 /// The tile from its stored structures; nullptr when the file was written for another tile, geometry,
 /// settings or format version (the caller builds the tile from its points). Throws InputError naming the
 /// file (and field) when it cannot be read, differs from `expected_sha256` (unless empty) or is malformed.
 std::shared_ptr<const MapTile> readTileSearchFile(const std::filesystem::path& file, map::TileId id, const MapTileGeometry& geometry,
                                                   const MapTileConfig& config, const std::string& expected_sha256 = {});
+
+/// One tile of a map folder with its search structures, and how they came.
+struct LoadedTile {
+  std::shared_ptr<const MapTile> tile;
+  bool stored = false;   ///< read from the map's stored structures
+  bool stale = false;    ///< the map has stored ones, made with other settings (built here instead)
+  double read_s = 0.0;   ///< reading (and checking) the stored file, or the PCD
+  double build_s = 0.0;  ///< building from the points (0 when stored)
+};
+/// The stored structures when the map has them for these settings, else built from the tile's points
+/// (checked against map.json first when `verify_checksums`). Throws InputError naming a damaged file.
+LoadedTile loadMapTile(const std::filesystem::path& folder, const map::TileEntry& entry, const MapTileGeometry& geometry,
+                       const MapTileConfig& config, bool verify_checksums);
 
 /// Builds the search structures of one tile from its points, writes them to `folder` / tileSearchPath(id)
 /// and records the file and its SHA-256 in `entry` (the caller writes map.json afterwards).

@@ -16,19 +16,11 @@ TileStore::TileStore(std::filesystem::path map_folder, TileStoreConfig config)
 // The stored search structures when the map has them for this server's settings (a file read); else the
 // tile's points, built into them here.
 std::shared_ptr<const MapTile> TileStore::load(const map::TileEntry& entry) {
-  if (!entry.search.empty()) {
-    auto stored = readTileSearchFile(folder_ / entry.search, entry.id, geometry_, config_.tile,
-                                     config_.verify_checksums ? entry.search_sha256 : std::string());
-    const std::lock_guard<std::mutex> lock(mutex_);
-    ++(stored ? stats_.search_read : stats_.search_stale);
-    if (stored) return stored;
-  }
-  if (config_.verify_checksums) map::verifyTile(folder_, entry);
-  const std::vector<Eigen::Vector3f> points = map::readTilePoints(folder_, entry);
-  auto built = std::make_shared<const MapTile>(entry.id, points, geometry_, config_.tile);
+  LoadedTile loaded = loadMapTile(folder_, entry, geometry_, config_.tile, config_.verify_checksums);
   const std::lock_guard<std::mutex> lock(mutex_);
-  ++stats_.search_built;
-  return built;
+  ++(loaded.stored ? stats_.search_read : stats_.search_built);
+  stats_.search_stale += loaded.stale ? 1 : 0;
+  return std::move(loaded.tile);
 }
 
 std::shared_ptr<const MapTile> TileStore::tile(map::TileId id) {

@@ -30,8 +30,8 @@ struct TileStoreStats {
   std::size_t tiles_in_map = 0, tiles_loaded = 0, memory_bytes = 0;
   std::size_t loads = 0, hits = 0, evictions = 0, failures = 0;
   double load_ms_total = 0.0;  ///< read + verify + build, summed over loads
-  /// How the loads got their search structures: read from the map's stored ones, built from the points
-  /// (the map has none), or built because the stored ones were made with other settings.
+  /// How the loads got their search structures: read from the map's stored ones or built from the points;
+  /// search_stale counts the builds of those whose stored ones were made with other settings.
   std::size_t search_read = 0, search_built = 0, search_stale = 0;
 };
 

@@ -25,22 +25,16 @@ InMemoryTiles InMemoryTiles::fromMapFolder(const std::filesystem::path& map_fold
     const Eigen::Vector2d lower = map::tileLowerLeft_m(entry.id, manifest.tile_size_m);
     const Eigen::Vector2d upper = lower + Eigen::Vector2d::Constant(manifest.tile_size_m);
     if ((upper.array() < region_min_m.array()).any() || (lower.array() > region_max_m.array()).any()) continue;
-    auto start = Clock::now();
-    if (!entry.search.empty())  // the map's stored structures, when they were made with these settings
-      if (auto stored = map_store::readTileSearchFile(map_folder / entry.search, entry.id, tiles.geometry_, config, entry.search_sha256)) {
-        local.stored_read_s += secondsSince(start);
-        ++local.stored;
-        local.points += stored->inputPoints();
-        tiles.add(std::move(stored));
-        continue;
-      }
-    map::verifyTile(map_folder, entry);
-    const std::vector<Eigen::Vector3f> points = map::readTilePoints(map_folder, entry);
-    local.read_s += secondsSince(start);
-    start = Clock::now();
-    tiles.add(std::make_shared<const map_store::MapTile>(entry.id, points, tiles.geometry_, config));
-    local.build_s += secondsSince(start);
-    local.points += points.size();
+    map_store::LoadedTile loaded = map_store::loadMapTile(map_folder, entry, tiles.geometry_, config, true);
+    if (loaded.stored) {
+      ++local.stored;
+      local.stored_read_s += loaded.read_s;
+    } else {
+      local.read_s += loaded.read_s;
+      local.build_s += loaded.build_s;
+    }
+    local.points += loaded.tile->inputPoints();
+    tiles.add(std::move(loaded.tile));
   }
   local.tiles = tiles.size();
   local.memory_bytes = tiles.memoryBytes();

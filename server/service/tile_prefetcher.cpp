@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 
 namespace rivermap::service {
 
@@ -69,10 +68,7 @@ void TilePrefetcher::walk(const Track& track) {
   std::size_t asked = 0;
   for (int k = 0; k <= steps; ++k) {
     const Eigen::Vector2d at = steps == 0 ? track.from_m : track.from_m + (track.to_m - track.from_m) * (static_cast<double>(k) / steps);
-    try {
-      asked += store_.tilesAround(at, config_.reach_m).size();  // a corrupt tile is left out (the request reports it)
-    } catch (const std::exception&) {
-    }
+    asked += store_.tilesAround(at, config_.reach_m).size();  // a corrupt tile is left out (the request reports it)
   }
   std::lock_guard<std::mutex> lock(mutex_);
   stats_.tiles_asked += asked;

@@ -316,7 +316,11 @@ int main(int argc, char** argv) {
     std::printf("tiles: build (point index + likelihood pyramid) p50 %.1f ms, max %.1f ms per tile%s; memory p50 %.2f MiB, max %.2f MiB "
                 "per tile, %.1f MiB in all\n",
                 percentile(tile_ms, 0.5), percentile(tile_ms, 1.0),
-                map_dir.empty() ? "" : (", read + checksum " + std::to_string(1e3 * load.read_s / static_cast<double>(std::max<std::size_t>(1, load.tiles))).substr(0, 5) + " ms per tile").c_str(),
+                map_dir.empty() || load.stored == load.tiles
+                    ? ""
+                    : (", PCD read + checksum " +
+                       std::to_string(1e3 * load.read_s / static_cast<double>(std::max<std::size_t>(1, load.tiles - load.stored))).substr(0, 5) +
+                       " ms per built tile").c_str(),
                 percentile(tile_mib, 0.5), percentile(tile_mib, 1.0), static_cast<double>(tiles->memoryBytes()) / (1024.0 * 1024.0));
 
     // Cases: the same priors for every method.

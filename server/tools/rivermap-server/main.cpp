@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     const auto t = server.tileStats();
     if (!quiet)
       std::fprintf(stderr, "rivermap-server: tiles: %zu loads (%zu stored search structures read, %zu built), %.0f ms loading in all; "
-                   "%zu prefetch tracks\n", t.loads, t.search_read, t.search_built + t.search_stale, t.load_ms_total,
+                   "%zu prefetch tracks\n", t.loads, t.search_read, t.search_built, t.load_ms_total,
                    server.prefetchStats().tracks);
   } catch (const rivermap::InputError& error) {
     std::fprintf(stderr, "rivermap-server: %s\n", error.what());

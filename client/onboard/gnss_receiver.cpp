@@ -1,10 +1,15 @@
 #include "client/onboard/gnss_receiver.hpp"
 
+#include <algorithm>
 #include <thread>
 
 #include "shared/core/clocks.hpp"
 
 namespace rivermap::onboard {
+
+namespace {
+constexpr double kShortestSlice_s = 0.001;
+}  // namespace
 
 GnssReceiver::GnssReceiver(const LiveGnssSettings& settings, sensors::LinkEventHandler on_event) : settings_(settings) {
   if (settings.kind == LiveGnssSettings::Kind::kGpsd) gpsd_ = std::make_unique<sensors::GpsdClient>(settings.gpsd, on_event);
@@ -18,21 +23,36 @@ std::string GnssReceiver::name() const {
   return "none";
 }
 
+double GnssReceiver::lastInput_s() const {
+  if (gpsd_) return gpsd_->lastInput_s();
+  if (serial_) return serial_->lastInput_s();
+  return -1e300;
+}
+
+// Read in slices that end when the epoch in progress will have been quiet for epoch_quiet_s, so that it is
+// completed then: after its last sentence or report, however the sentences fall across the caller's polls (an
+// epoch whose GST came a few milliseconds after its GGA, in the next poll, was once completed without it).
 void GnssReceiver::poll(double timeout_s, std::vector<GnssEpoch>& out) {
-  fixes_.clear();
-  const std::size_t before = fixes_.size();
-  if (gpsd_) gpsd_->poll(timeout_s, fixes_);
-  else if (serial_) serial_->poll(timeout_s, fixes_);
-  else std::this_thread::sleep_for(std::chrono::duration<double>(timeout_s));
-  // Nothing completed in this poll: once quiet long enough, complete the epoch in progress.
-  quiet_s_ = fixes_.size() == before ? quiet_s_ + timeout_s : 0.0;
-  if (quiet_s_ >= settings_.epoch_quiet_s) {
-    if (gpsd_) gpsd_->finish(fixes_);
-    if (serial_) serial_->finish(fixes_);
-    quiet_s_ = 0.0;
+  if (!gpsd_ && !serial_) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(timeout_s));
+    return;
   }
-  const double now_s = steadySeconds();
-  for (auto& fix : fixes_) out.push_back({std::move(fix), now_s});
+  const double end_s = steadySeconds() + timeout_s;
+  for (double now_s = steadySeconds(); now_s < end_s; now_s = steadySeconds()) {
+    const bool pending = lastInput_s() > completed_input_s_;
+    const double quiet_due_s = lastInput_s() + settings_.epoch_quiet_s;
+    const double slice_s = pending ? std::clamp(quiet_due_s - now_s, kShortestSlice_s, end_s - now_s) : end_s - now_s;
+    fixes_.clear();
+    if (gpsd_) gpsd_->poll(slice_s, fixes_);
+    else serial_->poll(slice_s, fixes_);
+    if (lastInput_s() > completed_input_s_ && steadySeconds() - lastInput_s() >= settings_.epoch_quiet_s) {
+      if (gpsd_) gpsd_->finish(fixes_);
+      else serial_->finish(fixes_);
+      completed_input_s_ = lastInput_s();
+    }
+    const double completed_s = steadySeconds();
+    for (auto& fix : fixes_) out.push_back({std::move(fix), completed_s});
+  }
 }
 
 }  // namespace rivermap::onboard

@@ -1,7 +1,8 @@
 #pragma once
 // The boat's live GNSS: gpsd (client/sensors/gpsd_client) or a serial NMEA device (nmea_device), as epochs.
 // Both group sentences into an epoch by their time and so complete it only when the next one starts, 0.2 s
-// later at 5 Hz; the receiver completes it as soon as the device has been quiet for `epoch_quiet_s` instead.
+// later at 5 Hz; the receiver completes it as soon as the device has been quiet for `epoch_quiet_s` after the
+// epoch's last sentence (or gpsd report) instead.
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,8 +31,10 @@ class GnssReceiver {
   LiveGnssSettings settings_;
   std::unique_ptr<sensors::GpsdClient> gpsd_;
   std::unique_ptr<sensors::NmeaDeviceReader> serial_;
+  double lastInput_s() const;  ///< monotonic host time of the device's last input
+
   std::vector<nmea::GnssFix> fixes_;
-  double quiet_s_ = 0.0;
+  double completed_input_s_ = -1e300;  ///< the last input when the epoch in progress was last completed
 };
 
 }  // namespace rivermap::onboard

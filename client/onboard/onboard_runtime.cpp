@@ -49,8 +49,16 @@ OnboardRuntime::OnboardRuntime(const pipeline::BoatSetup& setup, const geo::Proj
 
 void OnboardRuntime::handle(SensorEvent& event) {
   if (first_event_host_s_ < 0.0) first_event_host_s_ = steadySeconds();
+  logEvent(event);
   if (auto* epoch = std::get_if<GnssEpoch>(&event)) return onGnss(*epoch);
   onSweep(std::get<LidarSweep>(event));
+}
+
+void OnboardRuntime::logEvent(const SensorEvent& event) {
+  if (!logs_) return;
+  const auto* epoch = std::get_if<GnssEpoch>(&event);
+  const double host_s = epoch ? epoch->received_host_s : std::get<LidarSweep>(event).complete_host_s;
+  logs_->event(host_s - first_event_host_s_, event);
 }
 
 void OnboardRuntime::onGnss(const GnssEpoch& epoch) {

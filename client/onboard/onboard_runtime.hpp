@@ -75,6 +75,7 @@ class OnboardRuntime {
     Eigen::Isometry3d T_map_lidar = Eigen::Isometry3d::Identity();
     Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
   };
+  void logEvent(const SensorEvent& event);
   void onGnss(const GnssEpoch& epoch);
   void onSweep(LidarSweep& sweep);
   void afterPlaced(const pipeline::OnlineStep& step, const LidarSweep& sweep);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "client/onboard/event_log.hpp"
 #include "client/positioning/pose_track.hpp"
 
 namespace rivermap::onboard {
@@ -44,7 +45,8 @@ RunLogs::RunLogs(const std::filesystem::path& trajectory, const std::filesystem:
                    "request_id,scan_stamp_s,latency_ms,server_ms,status,verdict,mahalanobis2,fitness_m,inlier_ratio,"
                    "correction_m,received_s,x_m,y_m,z_m,yaw_deg,reason\n"),
       status_(trajectory.string() + ".status.csv",
-              "host_s,data_stamp_s,mode,faults,sweeps,placed,dropped,clock_jumps,lidar_age_s,gnss_age_s,packet_loss\n") {}
+              "host_s,data_stamp_s,mode,faults,sweeps,placed,dropped,clock_jumps,lidar_age_s,gnss_age_s,packet_loss\n"),
+      events_(trajectory.string() + ".events.csv", eventLogHeader()) {}
 
 void RunLogs::sweep(const SweepRow& r) {
   char line[320];
@@ -77,11 +79,23 @@ void RunLogs::status(const StatusRow& r) {
   status_.write(line);
 }
 
+void RunLogs::event(double host_s, const SensorEvent& event) {
+  if (const auto* epoch = std::get_if<GnssEpoch>(&event)) {
+    if (!std::isfinite(epoch->fix.stamp_s)) return;
+    formatEventRow(host_s, nullptr, 0.0, &epoch->fix, event_line_);
+  } else {
+    const auto& sweep = std::get<LidarSweep>(event);
+    formatEventRow(host_s, &sweep.lidar, sweep.stamp_s, nullptr, event_line_);
+  }
+  events_.write(event_line_.c_str());
+}
+
 void RunLogs::close() {
   trajectory_.close();
   sweeps_.close();
   corrections_.close();
   status_.close();
+  events_.close();
 }
 
 }  // namespace rivermap::onboard

@@ -1,12 +1,14 @@
 #pragma once
-// What the onboard runtime writes while it runs: the boat's TUM trajectory, a CSV row per placed sweep and
-// per correction. Streamed, not kept in memory (a boat runs for hours), each under a temporary name and
+// What the onboard runtime writes while it runs: the boat's TUM trajectory, a CSV row per placed sweep, per
+// correction, per status second and per sensor event handled (the order a replay can reproduce). Streamed, not kept in memory (a boat runs for hours), each under a temporary name and
 // renamed into place by close(), so a file under its final name is always whole.
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <Eigen/Geometry>
+
+#include "client/onboard/sensor_events.hpp"
 
 namespace rivermap::onboard {
 
@@ -56,15 +58,18 @@ struct StatusRow {
 class RunLogs {
  public:
   /// `trajectory`: the TUM file; the sweep, correction and status logs go beside it (<trajectory>.sweeps.csv,
-  /// `corrections`, default <trajectory>.corrections.csv, <trajectory>.status.csv).
+  /// `corrections`, default <trajectory>.corrections.csv, <trajectory>.status.csv, <trajectory>.events.csv).
   RunLogs(const std::filesystem::path& trajectory, const std::filesystem::path& corrections = {});
   void sweep(const SweepRow& row);
   void correction(const CorrectionRow& row);
   void status(const StatusRow& row);
+  /// `host_s`: since the runtime's first event. Epochs without a time are left out (they place nothing).
+  void event(double host_s, const SensorEvent& event);
   void close();
 
  private:
-  StreamedFile trajectory_, sweeps_, corrections_, status_;
+  StreamedFile trajectory_, sweeps_, corrections_, status_, events_;
+  std::string event_line_;  ///< reused
 };
 
 }  // namespace rivermap::onboard

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <thread>
 
+#include "shared/core/clocks.hpp"
+
 namespace rivermap::sensors {
 namespace {
 
@@ -130,6 +132,7 @@ void GpsdClient::readReport(std::vector<nmea::GnssFix>& completed) {
     ++stats_.other_reports;
     return;
   }
+  last_input_s_ = steadySeconds();
   const timespec_t& time = tpv ? data.fix.time : data.gst.utctime;
   if (time.tv_sec == 0 && time.tv_nsec == 0) return;  // no time yet: cannot place it in an epoch
   const long long time_ms = milliseconds(time);

@@ -5,6 +5,7 @@
 // completing the fix), GST reports add the accuracy. The solution kind comes from TPV mode and status:
 // mode < 2 is no fix; status 2 DGPS, 3 RTK fixed, 4 RTK float, 5/6 dead reckoning; otherwise single.
 // Losing gpsd is reported and retried with backoff; poll() never throws for it.
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,8 @@ class GpsdClient {
   bool connected() const;
   const LinkStats& link() const { return link_; }
   const GpsdStats& stats() const { return stats_; }
+  /// Monotonic host time of the last TPV or GST report (of any epoch); -inf before the first.
+  double lastInput_s() const { return last_input_s_; }
 
  private:
   struct Session;
@@ -56,6 +59,7 @@ class GpsdClient {
   LinkStats link_;
   GpsdStats stats_;
   bool have_epoch_ = false;
+  double last_input_s_ = -std::numeric_limits<double>::infinity();
   long long epoch_time_ms_ = 0;
   nmea::GnssFix epoch_;
 };

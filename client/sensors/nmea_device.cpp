@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "client/sensors/serial_port.hpp"
+#include "shared/core/clocks.hpp"
 #include "shared/core/input_error.hpp"
 
 namespace rivermap::sensors {
@@ -99,6 +100,7 @@ void NmeaDeviceReader::poll(double timeout_s, std::vector<nmea::GnssFix>& comple
     const ssize_t n = ::read(fd_, buffer, sizeof(buffer));
     if (n > 0) {
       silent_s_ = 0.0;
+      last_input_s_ = steadySeconds();
       // Raw receiver bytes: UBX / RTCM 3 frames between the sentences are skipped by their length.
       parser_.feedBytes(std::string_view(buffer, static_cast<std::size_t>(n)), completed);
     } else if (n == 0 && is_regular_) {

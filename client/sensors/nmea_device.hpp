@@ -4,6 +4,7 @@
 // malformed sentences are counted and skipped exactly as in log files. A device that disappears or hangs up is
 // reported and reopened with backoff; poll() never throws for it. A regular file simply ends (finished()).
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,8 @@ class NmeaDeviceReader {
 
   bool connected() const { return fd_ >= 0; }
   bool finished() const { return finished_; }  ///< a regular file was read to its end
+  /// Monotonic host time of the last bytes read; -inf before the first.
+  double lastInput_s() const { return last_input_s_; }
   const LinkStats& link() const { return link_; }
   const nmea::NmeaParser& parser() const { return parser_; }
 
@@ -50,6 +53,7 @@ class NmeaDeviceReader {
   int fd_ = -1;
   bool is_tty_ = false, is_regular_ = false, finished_ = false;
   double silent_s_ = 0.0;
+  double last_input_s_ = -std::numeric_limits<double>::infinity();
 };
 
 }  // namespace rivermap::sensors

@@ -3,18 +3,24 @@
 // the fused pose as NMEA 0183 read back by the project's own NMEA decoder.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <list>
+#include <thread>
 
 #include "client/onboard/boat_config.hpp"
+#include "client/onboard/event_log.hpp"
+#include "client/onboard/gnss_receiver.hpp"
 #include "client/onboard/lidar_clock.hpp"
 #include "client/onboard/nmea_pose_output.hpp"
 #include "client/onboard/packet_reorder.hpp"
+#include "shared/core/clocks.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/nmea/nmea_decode.hpp"
 #include "shared/nmea/nmea_sentence.hpp"
@@ -344,6 +350,107 @@ TEST(onboard_NmeaPoseOutput, ABadAddressIsNamed) {
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("'plotter:10110': expected IPV4:PORT"), std::string::npos) << error.what();
   }
+}
+
+
+TEST(onboard_EventLog, EveryFieldReadsBackAsTheSameDouble) {
+  nmea::GnssFix fix;
+  fix.stamp_s = 1683860400.2, fix.kind = nmea::SolutionKind::kRtkFloat, fix.latitude_deg = 35.684407295;
+  fix.longitude_deg = 139.77804523200001, fix.altitude_msl_m = 3.7644, fix.geoid_separation_m = 36.7;
+  fix.satellites_used = 17, fix.gst_rms_m = 0.025, fix.sigma_latitude_m = 0.0210000001, fix.speed_mps = 2.603;
+  fix.course_deg = 261.6828, fix.talker = "GN";  // hdop, dgps age, altitude sigma, heading: not given (NaN)
+  const std::string lidar = "vlp32c";
+  const double sweep_stamp_s = 1683860403.1000004;  // not a whole microsecond: every bit must survive
+  const auto path = std::filesystem::temp_directory_path() / ("rivermap_event_log_" + std::to_string(::getpid()) + ".csv");
+  {
+    std::ofstream out(path);
+    std::string line;
+    out << eventLogHeader();
+    formatEventRow(-0.000024, nullptr, 0.0, &fix, line);
+    out << line;
+    formatEventRow(3.192123, &lidar, sweep_stamp_s, nullptr, line);
+    out << line;
+  }
+  const auto events = readEventLog(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_FALSE(events[0].sweep);
+  EXPECT_NEAR(events[0].host_s, -0.000024, 1e-9);
+  const nmea::GnssFix& back = events[0].fix;
+  EXPECT_EQ(back.stamp_s, fix.stamp_s);
+  EXPECT_EQ(back.kind, fix.kind);
+  EXPECT_EQ(back.latitude_deg, fix.latitude_deg);
+  EXPECT_EQ(back.longitude_deg, fix.longitude_deg);
+  EXPECT_EQ(back.altitude_msl_m, fix.altitude_msl_m);
+  EXPECT_EQ(back.satellites_used, 17);
+  EXPECT_EQ(back.sigma_latitude_m, fix.sigma_latitude_m);
+  EXPECT_EQ(back.speed_mps, fix.speed_mps);
+  EXPECT_EQ(back.course_deg, fix.course_deg);
+  EXPECT_TRUE(std::isnan(back.hdop) && std::isnan(back.sigma_altitude_m) && std::isnan(back.heading_deg));
+  EXPECT_EQ(back.talker, "GN");
+  EXPECT_TRUE(events[1].sweep);
+  EXPECT_EQ(events[1].lidar, "vlp32c");
+  EXPECT_EQ(events[1].stamp_s, sweep_stamp_s);
+}
+
+TEST(onboard_EventLog, AMalformedLineIsNamedWithItsField) {
+  const auto path = std::filesystem::temp_directory_path() / ("rivermap_event_log_bad_" + std::to_string(::getpid()) + ".csv");
+  const auto readWith = [&](const std::string& row) {
+    std::ofstream(path) << eventLogHeader() << row << "\n";
+    try {
+      readEventLog(path);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  const std::string tail = ",,,,,,,,,,,,,,,,";
+  EXPECT_NE(readWith("1.0,sweep,vlp32c,abc" + tail).find("line 2: field stamp_s"), std::string::npos);
+  EXPECT_NE(readWith("1.0,turn,vlp32c,1683860403" + tail).find("field event"), std::string::npos);
+  EXPECT_NE(readWith("1.0,sweep,,1683860403" + tail).find("field lidar"), std::string::npos);
+  EXPECT_NE(readWith("1.0,gnss,,1683860400,9,35.6,139.7,3,36,-1,nan,nan,nan,nan,nan,nan,nan,nan,nan,GN").find("field kind"),
+            std::string::npos);
+  EXPECT_NE(readWith("1.0,sweep,vlp32c").find("expected 20 fields, found 3"), std::string::npos);
+  std::ofstream(path) << "stamp_s,mode\n";
+  EXPECT_THROW(readEventLog(path), InputError);
+  std::filesystem::remove(path);
+  EXPECT_THROW(readEventLog(path), InputError) << "a missing file";
+}
+
+// An epoch's sentences straddling the runtime's polls: the epoch is complete epoch_quiet_s after its last
+// sentence, GST included, and is not cut at its first because the device was quiet before it.
+TEST(onboard_GnssReceiver, AnEpochIsCompleteOnlyAfterItsLastSentence) {
+  const fs::path fifo = fs::temp_directory_path() / ("rivermap_gnss_fifo_" + std::to_string(::getpid()));
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  LiveGnssSettings settings;
+  settings.kind = LiveGnssSettings::Kind::kSerial;
+  settings.serial.device = fifo;
+  settings.epoch_quiet_s = 0.05;
+  GnssReceiver receiver(settings);
+  std::vector<GnssEpoch> epochs;
+  receiver.poll(0.01, epochs);  // opens the FIFO
+  const int writer = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+  ASSERT_GE(writer, 0);
+  const auto send = [&](const std::string& body) {
+    const std::string line = nmea::withChecksum(body) + "\r\n";
+    ASSERT_EQ(::write(writer, line.data(), line.size()), static_cast<ssize_t>(line.size()));
+  };
+  receiver.poll(0.06, epochs);  // quiet before the epoch: that is not the epoch's quiet
+  send("GNGGA,032034.00,3541.06448662,N,13946.68305707,E,4,13,1.27,3.7250,M,36.7000,M,1.0,");
+  send("GNRMC,032034.00,A,3541.06448662,N,13946.68305707,E,5.0,261.9,120523,,,R");
+  receiver.poll(0.03, epochs);
+  EXPECT_TRUE(epochs.empty()) << "30 ms after its position: the epoch's GST may still come";
+  send("GNGST,032034.00,0.025,0.021,0.021,0.0,0.021,0.022,0.07");
+  const double gst_sent_s = steadySeconds();
+  for (int i = 0; i < 8; ++i) receiver.poll(0.025, epochs);
+  ::close(writer);
+  fs::remove(fifo);
+  ASSERT_EQ(epochs.size(), 1u) << "one epoch, not its position and its accuracy apart";
+  EXPECT_EQ(epochs[0].fix.kind, nmea::SolutionKind::kRtkFixed);
+  EXPECT_NEAR(epochs[0].fix.sigma_latitude_m, 0.021, 1e-9);
+  EXPECT_NEAR(epochs[0].fix.sigma_longitude_m, 0.022, 1e-9);
+  EXPECT_GE(epochs[0].received_host_s - gst_sent_s, 0.05) << "completed once quiet after the GST, not before";
 }
 
 }  // namespace

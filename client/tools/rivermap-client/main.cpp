@@ -67,8 +67,12 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--rate", o.replay.rate, "replay speed: 1 = sensor rate, 2 = twice as fast, 0 = as fast as possible")
       ->capture_default_str();
   app.add_option("--lidar", o.replay.lidar, "the odometry LiDAR of the pass")->capture_default_str();
-  app.add_option("--first", o.replay.first_frame, "first sweep index (the boat powers on there)");
-  app.add_option("--frames", o.replay.max_frames, "number of sweeps (0: to the end)");
+  auto* first = app.add_option("--first", o.replay.first_frame, "first sweep index (the boat powers on there)");
+  auto* frames = app.add_option("--frames", o.replay.max_frames, "number of sweeps (0: to the end)");
+  app.add_option("--event-order", o.replay.event_order,
+                 "replay the sweeps and epochs a live run handled, in its order (its <out>.events.csv): reproduces that\n"
+                 "run offline, late epochs and dropped sweeps included")
+      ->check(CLI::ExistingFile)->excludes(first)->excludes(frames);
   app.add_option("--upload-voxel", o.runtime.upload_voxel_m, "voxel of the uploaded scan [m]")->capture_default_str();
   app.add_option("--upload-points", o.runtime.upload_points, "at most this many points per upload")->capture_default_str();
   app.add_option("--tiles", o.tile_dir, "local tile cache folder: fetch the map tiles around the boat into it");
@@ -214,6 +218,9 @@ int runRecorded(const Options& o) {
   rivermap::onboard::RecordedPassSource source(pass, o.replay);
   sail(source, boat, o);
   logs.close();
+  if (source.unmatchedEvents())
+    std::fprintf(stderr, "rivermap-client: %s: %zu events not in the pass (skipped)\n", o.replay.event_order.c_str(),
+                 source.unmatchedEvents());
   printSummary(o, boat.stats(), tiles.get());
   return g_stop.load() ? 130 : 0;
 }

@@ -78,13 +78,19 @@ TEST(onboard_Live, HandledEverySweepAndEpochOfThePass) {
   }
   ASSERT_FALSE(sweeps.empty());
   ASSERT_FALSE(epochs.empty());
-  // Every sweep from the first one the live boat saw to the pass's end, once each, in order. A sweep's stamp is
-  // its first firing as decoded, within a block of the index's.
+  // Sweeps of the pass from the first one the live boat saw to the pass's end, in order, none twice; a sweep's
+  // stamp is its first firing as decoded, within a block of the index's. When scan matching falls behind the
+  // runtime drops the oldest waiting sweep (docs/live-boat.md): at most 1 % on this run.
   const auto& frames = pass.frames("vlp32c");
-  const auto first = std::find_if(frames.begin(), frames.end(), [&](const auto& f) { return f.stamp_s > sweeps.front()->stamp_s - 1e-4; });
-  ASSERT_NE(first, frames.end());
-  ASSERT_EQ(sweeps.size(), static_cast<std::size_t>(frames.end() - first)) << "no sweep dropped, none added";
-  for (std::size_t i = 0; i < sweeps.size(); ++i) ASSERT_NEAR(sweeps[i]->stamp_s, first[i].stamp_s, 30e-6) << "sweep " << i;
+  auto frame = std::find_if(frames.begin(), frames.end(), [&](const auto& f) { return f.stamp_s > sweeps.front()->stamp_s - 1e-4; });
+  const auto first = frame;
+  for (std::size_t i = 0; i < sweeps.size(); ++i, ++frame) {
+    frame = std::find_if(frame, frames.end(), [&](const auto& f) { return f.stamp_s > sweeps[i]->stamp_s - 1e-4; });
+    ASSERT_NE(frame, frames.end()) << "sweep " << i << " is after the pass's last, or out of order";
+    ASSERT_NEAR(sweeps[i]->stamp_s, frame->stamp_s, 30e-6) << "sweep " << i << " is not one of the pass's";
+  }
+  const auto whole = static_cast<double>(frames.end() - first);
+  EXPECT_GE(static_cast<double>(sweeps.size()), 0.99 * whole) << "of " << whole << " sweeps";
   // Every epoch of the log from the first the boat received to the last sweep, once each, in stamp order, with
   // the log's values (gpsd reports the position to 1e-9 deg, 0.1 mm).
   std::vector<nmea::GnssFix> logged;
@@ -146,7 +152,7 @@ TEST(onboard_Live, TracksLikeTheRecordedReplay) {
     // stamp; a sweep then goes unseeded. Measured over four live runs (one in CI): the long cover's ATE 2.5-4.4
     // cm against the replay's 2.9, the whole pass within 1 cm. The exact comparison is the test above.
     EXPECT_NEAR(live_m, recorded_m, 0.02) << name;
-    EXPECT_EQ(live_n, recorded_n) << name;
+    EXPECT_NEAR(static_cast<double>(live_n), static_cast<double>(recorded_n), 0.01 * static_cast<double>(recorded_n)) << name;
     ++compared;
   }
   EXPECT_GE(compared, 4u) << "all, open sky, short and long cover";

@@ -63,9 +63,9 @@ void RecordedPassSource::scheduleByStamps() {
   }
 }
 
-// A sweep keeps the logged stamp (its first firing as decoded, within microseconds of the index's) and an
-// epoch its logged fields: the odometry is sensitive enough that a last-bit difference shows as centimetres
-// later under a long cover. Sweeps of other LiDARs are skipped.
+// A sweep keeps the logged stamp (its first firing as decoded, 0.5 us off the index's) and an epoch its logged
+// fields (gpsd's rounding): with the index's stamps and the NMEA log's epochs instead, a replay of the tiny
+// survey's live run ended up to 2 cm off it under the long cover. Sweeps of other LiDARs are skipped.
 void RecordedPassSource::scheduleFromEventLog(const std::filesystem::path& path) {
   const auto& frames = pass_.frames(settings_.lidar);
   for (auto& event : readEventLog(path)) {

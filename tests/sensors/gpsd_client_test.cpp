@@ -79,8 +79,10 @@ TEST(sensors_Gpsd, SameFixesAndKindsAsTheNmeaReader) {
   const long long last_ms = from_file.rbegin()->first;
 
   // gpsfake -1 stays up after the log while a client listens. Read until the log's last epoch has come
-  // through, or, since gpsd may merge it away, until most of the log has and nothing more came for 3 s.
-  // (Breaking off at the first 2 s of silence failed on a loaded machine, where gpsfake pauses that long.)
+  // through, or, since gpsd may merge it away, until nothing more came for 10 s. (Breaking off at the first
+  // 2 s of silence failed on a loaded machine, where gpsfake pauses that long; waiting for 90 % of the log
+  // before breaking off failed in CI, where gpsd merged 13 of 122 epochs: the loop then ran into its deadline
+  // and the 30 s silence timeout reconnected.)
   Gpsfake gpsfake(port, log, "0.05");
   GpsdSettings settings;
   settings.port = port;
@@ -97,7 +99,7 @@ TEST(sensors_Gpsd, SameFixesAndKindsAsTheNmeaReader) {
   auto last_growth = Clock::now();
   for (size_t seen = 0; Clock::now() < deadline && !seen_last(); client.poll(0.2, fixes)) {
     if (fixes.size() != seen) seen = fixes.size(), last_growth = Clock::now();
-    if (seen >= from_file.size() * 9 / 10 && Clock::now() - last_growth > std::chrono::seconds(3)) break;
+    if (Clock::now() - last_growth > std::chrono::seconds(10)) break;
   }
   client.finish(fixes);
   gpsfake.stop();
@@ -117,9 +119,10 @@ TEST(sensors_Gpsd, SameFixesAndKindsAsTheNmeaReader) {
               "%zu TPV, %zu GST reports\n", fixes.size(), compared, from_file.size(), rtk_fixed, client.stats().tpv,
               client.stats().gst);
   // Fed at the receiver's own pace (a GGA + RMC pair per 0.1 s epoch), gpsd reports nearly every epoch; it
-  // still merges a few where its cycle detection straddles two (measured: 112 of 122), and before the first
-  // RMC it has no date, so no time. A subset, then, but every fix in it the same as the file reader's.
-  EXPECT_GE(compared, from_file.size() * 9 / 10);
+  // still merges a few where its cycle detection straddles two (measured: 112 of 122 on a quiet machine, 109
+  // in a CI run), and before the first RMC it has no date, so no time. A subset, then, but every fix in it
+  // the same as the file reader's.
+  EXPECT_GE(compared, from_file.size() * 85 / 100);
   EXPECT_GT(rtk_fixed, 0u);
   EXPECT_EQ(client.link().connects, 1u);
 }

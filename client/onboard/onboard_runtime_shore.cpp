@@ -26,7 +26,10 @@ void OnboardRuntime::tick(const SensorHealth& health) {
   updateFaults(health, now_s);
   if (now_s - last_status_host_s_ >= config_.status_period_s) {
     publishStatus(health);
-    last_status_host_s_ = now_s;
+    // On a fixed grid: a status every period on average, whatever the phase of the ticks (from the tick's
+    // time, the period grew by up to a tick, 1.025 s); after a stall the grid starts anew.
+    const bool on_time = now_s - last_status_host_s_ < 2.0 * config_.status_period_s;
+    last_status_host_s_ = on_time ? last_status_host_s_ + config_.status_period_s : now_s;
   }
 }
 

@@ -128,7 +128,10 @@ TEST_F(onboard_Faults, LidarSilentIsGnssOnlyThenTrackingResumes) {
     EXPECT_EQ(s.mode, "gnss_only") << where << " at " << s.t_s << " s";
     EXPECT_TRUE(s.faults & rivermap_msg_FAULT_LIDAR_SILENT) << where << " at " << s.t_s << " s";
   });
-  inBoth(25.5, 27.5, [](const Status& s, const char* where) {
+  // From 25.0 to 27.9 s: tracking again since 24.4 s, the GNSS silence from 28 s. Windows of 2.5 s or more:
+  // a status a second by the host clock and the data time lagging it by 0-0.1 s put one or two into 2 s
+  // (measured: one, in CI, between 25.5 and 27.5 s).
+  inBoth(25.0, 27.9, [](const Status& s, const char* where) {
     EXPECT_EQ(s.mode, "outdoor") << where << " at " << s.t_s << " s";
     EXPECT_FALSE(s.faults & rivermap_msg_FAULT_LIDAR_SILENT) << where << " at " << s.t_s << " s";
   });
@@ -150,7 +153,7 @@ TEST_F(onboard_Faults, GnssLostIsOdometryCorrectedByTheShore) {
   for (const auto& r : readCsv(run_ / "boat-1.tum.corrections.csv"))
     applied += std::stod(r[1]) - start_s > 28.5 && std::stod(r[1]) - start_s < 36.0 && r[5] == "applied" ? 1 : 0;
   EXPECT_GE(applied, 2u) << "shore corrections applied while the GNSS was silent";
-  inBoth(37.5, 39.5, [](const Status& s, const char* where) {
+  inBoth(37.2, 39.85, [](const Status& s, const char* where) {  // outdoor from 36.7 s; 39.9 s is the last data before 40 s
     EXPECT_EQ(s.mode, "outdoor") << where << " at " << s.t_s << " s";
     EXPECT_FALSE(s.faults & rivermap_msg_FAULT_GNSS_SILENT) << where << " at " << s.t_s << " s";
   });

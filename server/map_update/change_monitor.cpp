@@ -1,0 +1,149 @@
+#include "server/map_update/change_monitor.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "server/map_update/change_list_json.hpp"
+#include "shared/core/clocks.hpp"
+#include "shared/io/atomic_file.hpp"
+
+namespace rivermap::map_update {
+
+ChangeMonitor::ChangeMonitor(const ChangeMonitorConfig& config, double tile_size_m, long long map_version,
+                             TileFilesLoader load_tile)
+    : config_(config), tile_size_m_(tile_size_m), map_version_(map_version), load_tile_(std::move(load_tile)),
+      free_space_(tile_size_m), evidence_(config.evidence) {
+  if (config_.judge_additions_by_free_space)
+    evidence_.setSeenFree([this](const Eigen::Vector3d& p_map) { return free_space_.seenFree(p_map); });
+  thread_ = std::thread([this] { run(); });
+}
+
+ChangeMonitor::~ChangeMonitor() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+bool ChangeMonitor::offer(const std::string& boat_id, double stamp_s, const Eigen::Isometry3d& T_map_sensor,
+                          const std::vector<Eigen::Vector3d>& points_sensor) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  ++stats_.offered;
+  if (queue_.size() >= config_.queue_capacity) {
+    ++stats_.dropped;
+    return false;
+  }
+  Scan scan;
+  if (!spare_.empty()) scan = std::move(spare_.back()), spare_.pop_back();
+  scan.boat_id = boat_id;
+  scan.stamp_s = stamp_s;
+  scan.T_map_sensor = T_map_sensor;
+  scan.points_sensor.clear();
+  for (const auto& p : points_sensor) scan.points_sensor.push_back(p.cast<float>());
+  queue_.push_back(std::move(scan));
+  lock.unlock();
+  wake_.notify_one();
+  return true;
+}
+
+void ChangeMonitor::drain() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  idle_.wait(lock, [this] { return queue_.empty() && !busy_; });
+}
+
+ChangeMonitorStats ChangeMonitor::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+std::vector<MapChange> ChangeMonitor::changes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return evidence_.changes();
+}
+
+void ChangeMonitor::run() {
+  double last_write_s = steadySeconds();
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    wake_.wait_for(lock, std::chrono::duration<double>(config_.write_period_s), [this] { return stop_ || !queue_.empty(); });
+    if (!queue_.empty()) {
+      Scan scan = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+      lock.unlock();
+      observe(scan);
+      lock.lock();
+      busy_ = false;
+      spare_.push_back(std::move(scan));
+    }
+    const bool done = stop_ && queue_.empty();
+    if (done || steadySeconds() - last_write_s >= config_.write_period_s) {
+      lock.unlock();
+      writeList();
+      last_write_s = steadySeconds();
+      lock.lock();
+    }
+    if (queue_.empty()) idle_.notify_all();
+    if (done) return;
+  }
+}
+
+// The evidence is this thread's; changes() reads it under the mutex, so votes are cast under it too (they
+// take milliseconds; offer() waits that long at most).
+void ChangeMonitor::observe(const Scan& scan) {
+  loadTilesAround(scan.T_map_sensor.translation());
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double start_s = steadySeconds();
+  const ObservationResult result = evidence_.observe({scan.boat_id, scan.stamp_s, scan.T_map_sensor, &scan.points_sensor});
+  stats_.observe_ms += 1e3 * (steadySeconds() - start_s);
+  if (result.used) {
+    ++stats_.used;
+  } else {
+    ++stats_.ignored;
+    stats_.last_ignored_reason = scan.boat_id + ": " + result.reason;
+  }
+  stats_.tracked_voxels = evidence_.trackedVoxels();
+}
+
+// The tiles within the evidence's range of the sensor, each read once.
+void ChangeMonitor::loadTilesAround(const Eigen::Vector3d& sensor_m) {
+  const double reach_m = config_.evidence.max_range_m;
+  const map::TileId low = map::tileOf(sensor_m.x() - reach_m, sensor_m.y() - reach_m, tile_size_m_);
+  const map::TileId high = map::tileOf(sensor_m.x() + reach_m, sensor_m.y() + reach_m, tile_size_m_);
+  for (std::int32_t iy = low.iy; iy <= high.iy; ++iy)
+    for (std::int32_t ix = low.ix; ix <= high.ix; ++ix) {
+      if (!tiles_read_.insert({ix, iy}).second) continue;
+      MapTileFiles tile;
+      try {
+        tile = load_tile_({ix, iy});
+        if (config_.judge_additions_by_free_space && !tile.bt_file.empty()) free_space_.addTile({ix, iy}, tile.bt_file);
+      } catch (const std::exception& error) {  // a corrupt tile: no evidence there, the rest goes on
+        std::fprintf(stderr, "map changes: %s\n", error.what());
+        tile.points_map.clear();
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      evidence_.addMapPoints(tile.points_map);
+      if (!tile.points_map.empty()) ++stats_.tiles_read;
+    }
+}
+
+void ChangeMonitor::writeList() {
+  std::string text;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto changes = evidence_.changes();
+    stats_.pending = stats_.persistent = 0;
+    for (const auto& c : changes) ++(c.persistent ? stats_.persistent : stats_.pending);
+    if (config_.changes_file.empty()) return;
+    text = changeListJson(changes, stats_, map_version_, tile_size_m_);
+  }
+  try {
+    io::writeFileAtomically(config_.changes_file, text);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "map changes: %s\n", error.what());
+  }
+}
+
+}  // namespace rivermap::map_update

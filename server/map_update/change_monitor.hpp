@@ -1,0 +1,92 @@
+#pragma once
+// The shore server's watch on its map (docs/service.md, "Map updates"): every verified answer's scan goes, as
+// a copy, onto a bounded queue that one background thread feeds into the change evidence, so the request
+// path only copies. The thread reads the points and the OctoMap tree of the map's tiles the first time a scan
+// reaches them, and
+// rewrites the list of pending and persistent changes (change_list_json) every write_period_s and on stop.
+// A full queue drops the scan (counted): the evidence needs many scans, not every one.
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "server/map_update/change_evidence.hpp"
+#include "server/map_update/map_free_space.hpp"
+#include "shared/map/tile_id.hpp"
+
+namespace rivermap::map_update {
+
+struct ChangeMonitorConfig {
+  ChangeEvidenceConfig evidence;
+  std::filesystem::path changes_file;  ///< the change list (JSON); empty: kept in memory only
+  std::size_t queue_capacity = 64;
+  double write_period_s = 10.0;
+  /// Additions only where the map's survey saw free space (the tiles' .bt trees, map_free_space).
+  bool judge_additions_by_free_space = true;
+};
+
+struct ChangeMonitorStats {
+  std::size_t offered = 0, used = 0, ignored = 0, dropped = 0;  ///< scans: given, voted, not used, queue full
+  std::size_t tiles_read = 0;
+  double observe_ms = 0.0;  ///< spent voting, in all (the background thread's CPU)
+  std::size_t tracked_voxels = 0, pending = 0, persistent = 0;
+  std::string last_ignored_reason;
+};
+
+/// What the monitor reads of a map tile: its points (map frame) and its OctoMap tree file.
+struct MapTileFiles {
+  std::vector<Eigen::Vector3f> points_map;
+  std::filesystem::path bt_file;  ///< empty: none
+};
+/// The map's tile by id (empty for a tile the map does not have; may throw, e.g. a corrupt tile).
+using TileFilesLoader = std::function<MapTileFiles(map::TileId)>;
+
+class ChangeMonitor {
+ public:
+  ChangeMonitor(const ChangeMonitorConfig& config, double tile_size_m, long long map_version, TileFilesLoader load_tile);
+  /// Stops the thread after the queued scans and writes the list a last time.
+  ~ChangeMonitor();
+  ChangeMonitor(const ChangeMonitor&) = delete;
+  ChangeMonitor& operator=(const ChangeMonitor&) = delete;
+
+  /// Queues a verified scan (sensor-frame points, the answered pose); false when the queue was full.
+  bool offer(const std::string& boat_id, double stamp_s, const Eigen::Isometry3d& T_map_sensor,
+             const std::vector<Eigen::Vector3d>& points_sensor);
+  /// Waits until every queued scan has voted.
+  void drain();
+  ChangeMonitorStats stats() const;
+  std::vector<MapChange> changes() const;
+
+ private:
+  struct Scan {
+    std::string boat_id;
+    double stamp_s = 0.0;
+    Eigen::Isometry3d T_map_sensor = Eigen::Isometry3d::Identity();
+    std::vector<Eigen::Vector3f> points_sensor;
+  };
+  void run();
+  void observe(const Scan& scan);
+  void loadTilesAround(const Eigen::Vector3d& sensor_m);
+  void writeList();
+
+  ChangeMonitorConfig config_;
+  double tile_size_m_;
+  long long map_version_;
+  TileFilesLoader load_tile_;
+  MapFreeSpace free_space_;  // the thread's alone
+  ChangeEvidence evidence_;  // the thread's alone, but for changes() under mutex_
+  std::set<map::TileId> tiles_read_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  std::deque<Scan> queue_;
+  std::vector<Scan> spare_;  ///< emptied scans whose buffers the next offers reuse
+  bool busy_ = false, stop_ = false;
+  ChangeMonitorStats stats_;
+  std::thread thread_;  // last: starts once the rest is built
+};
+
+}  // namespace rivermap::map_update

@@ -1,5 +1,6 @@
 #include "server/service/shore_server.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -12,6 +13,7 @@
 #include "shared/dds/scan_codec.hpp"
 #include "shared/geo/projection_json.hpp"
 #include "shared/io/atomic_file.hpp"
+#include "shared/map/map_folder.hpp"
 #include "shared/map/sha256.hpp"
 
 #include <nlohmann/json.hpp>
@@ -59,6 +61,18 @@ ShoreServer::ShoreServer(ShoreServerConfig config)
   dds_waitset_attach(waitset_, dds_create_readcondition(upload_reader_, DDS_ANY_STATE), 0);
   dds_waitset_attach(waitset_, dds_create_readcondition(tile_request_reader_, DDS_ANY_STATE), 1);
 
+  if (config_.watch_map_changes) {
+    // The map holds its height band only: what lies above or below it is not the map's to change.
+    auto& evidence = config_.map_changes.evidence;
+    evidence.min_z_m = std::max(evidence.min_z_m, store_.manifest().band.map_z_min_m);
+    evidence.max_z_m = std::min(evidence.max_z_m, store_.manifest().band.map_z_max_m);
+    map_changes_ = std::make_unique<map_update::ChangeMonitor>(
+        config_.map_changes, store_.manifest().tile_size_m, store_.manifest().map_version, [this](map::TileId id) {
+          const map::TileEntry* entry = store_.manifest().findTile(id);
+          if (!entry) return map_update::MapTileFiles{};
+          return map_update::MapTileFiles{map::readTilePoints(store_.folder(), *entry), store_.folder() / entry->bt};
+        });
+  }
   const std::size_t workers = std::max<std::size_t>(1, config_.workers);
   for (std::size_t i = 0; i < workers; ++i)
     relocalizers_.push_back(std::make_unique<relocalization::Relocalizer>(source_, config_.relocalizer));
@@ -243,6 +257,9 @@ void ShoreServer::relocalize(Job& job, std::size_t worker) {
   correction.processing_ms = 1e3 * (done_s - job.arrival_s);
   dds_write(boat_writers_.writerFor(dds::Topic::kCorrection, job.boat_id), &correction);
   latency_.add(done_s, correction.processing_ms);
+  // Only a verified answer places a scan well enough to vote on the map (a degenerate one may slide along a bank).
+  if (map_changes_ && result.status == relocalization::RelocalizationStatus::kOk)
+    map_changes_->offer(job.boat_id, job.request.stamp_s, result.T_map_sensor, job.request.scan_sensor);
 
   std::lock_guard<std::mutex> lock(mutex_);
   ++counters_.answered;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "server/map_store/tile_store.hpp"
+#include "server/map_update/change_monitor.hpp"
 #include "server/relocalization/relocalizer.hpp"
 #include "server/service/boat_writers.hpp"
 #include "server/service/latency_window.hpp"
@@ -50,6 +51,9 @@ struct ShoreServerConfig {
   map_store::TileStoreConfig tiles;
   TilePrefetchConfig prefetch;   ///< tiles ahead of each boat, loaded before its requests need them
   relocalization::RelocalizerConfig relocalizer;
+  /// Map updates (docs/service.md): the verified scans vote on what changed since the map was built.
+  bool watch_map_changes = false;
+  map_update::ChangeMonitorConfig map_changes;
 };
 
 struct ShoreServerCounters {
@@ -73,6 +77,8 @@ class ShoreServer {
   const map::MapManifest& manifest() const { return store_.manifest(); }
   map_store::TileStoreStats tileStats() const { return store_.stats(); }
   TilePrefetchStats prefetchStats() const { return prefetcher_.stats(); }
+  /// nullptr unless watch_map_changes.
+  const map_update::ChangeMonitor* mapChanges() const { return map_changes_.get(); }
 
  private:
   struct Job {
@@ -123,6 +129,7 @@ class ShoreServer {
   mutable std::mutex mutex_;  // counters_ and boats_
   ShoreServerCounters counters_;
   std::map<std::string, BoatRecord> boats_;
+  std::unique_ptr<map_update::ChangeMonitor> map_changes_;  // after the store it reads, before the workers that feed it
   std::unique_ptr<WorkQueue<Job>> queue_;  // last: its workers stop first
 };
 

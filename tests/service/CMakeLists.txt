@@ -30,7 +30,8 @@ add_test(NAME service_fleet_three_boats_tiny
 set_tests_properties(service_fleet_three_boats_tiny PROPERTIES FIXTURES_REQUIRED service_tiny_map_gt
   FIXTURES_SETUP service_fleet TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME service_fleet_three_boats_tiny_product_chain
-  COMMAND rivermap-fleet --map "${_service}/tiny_map" --out "${_service}/fleet_chain" ${_boats})
+  COMMAND rivermap-fleet --map "${_service}/tiny_map" --out "${_service}/fleet_chain" ${_boats}
+          --map-changes "${_service}/fleet_chain/map_changes.json")
 set_tests_properties(service_fleet_three_boats_tiny_product_chain PROPERTIES FIXTURES_REQUIRED service_tiny_map
   FIXTURES_SETUP service_fleet_chain TIMEOUT 600 RUN_SERIAL TRUE)
 # Gates, overall and in the long cover. The fleet runs over real DDS with real timing, so when a correction lands
@@ -63,3 +64,10 @@ foreach(boat boat-1 boat-2)
             -DDOWN_TO_S=11.5 -DAFTER_S=14 -P "${CMAKE_CURRENT_SOURCE_DIR}/check_restart.cmake")
   set_tests_properties(service_fleet_restart_${boat}_corrected_again PROPERTIES FIXTURES_REQUIRED service_restart)
 endforeach()
+
+# The map changes the server saw in the product-chain fleet (rivermap-fleet --map-changes), against the world.
+add_executable(test_service_map_changes fleet_map_changes_test.cpp)
+rivermap_target_defaults(test_service_map_changes)
+target_link_libraries(test_service_map_changes PRIVATE rivermap::sim rivermap::io nlohmann_json::nlohmann_json GTest::gtest_main)
+gtest_discover_tests(test_service_map_changes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED service_fleet_chain
+  ENVIRONMENT "RIVERMAP_BUILD_DIR=${PROJECT_BINARY_DIR}")

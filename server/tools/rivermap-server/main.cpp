@@ -7,6 +7,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <thread>
 
@@ -20,6 +21,14 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop.store(true); }
+
+void printMapChanges(const rivermap::map_update::ChangeMonitor& monitor, const std::filesystem::path& file) {
+  const auto m = monitor.stats();
+  std::fprintf(stderr, "rivermap-server: map changes: %zu scans offered, %zu voted, %zu not used, %zu dropped (queue full); "
+               "%.1f ms per scan voted; %zu tiles read, %zu voxels tracked; the list: %s\n", m.offered, m.used, m.ignored,
+               m.dropped, m.used + m.ignored ? m.observe_ms / static_cast<double>(m.used + m.ignored) : 0.0, m.tiles_read,
+               m.tracked_voxels, file.string().c_str());
+}
 
 }  // namespace
 
@@ -68,6 +77,13 @@ int main(int argc, char** argv) {
   app.add_option("--prefetch-seconds", config.prefetch.lookahead_s,
                  "load the tiles a boat reaches within this many seconds at its speed before it asks (0: off)")
       ->capture_default_str();
+  app.add_option("--map-changes", config.map_changes.changes_file,
+                 "watch the map for changes: every verified scan votes on what changed since the map was built; the\n"
+                 "pending and persistent changes, with the boats and days that saw them, are written to this JSON file\n"
+                 "(docs/service.md, Map updates)");
+  app.add_option("--map-changes-period", config.map_changes.write_period_s, "seconds between rewrites of the --map-changes file")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 3600.0));
   app.add_option("--server-id", config.server_id, "name in the server status")->capture_default_str();
   app.add_option("--map-id", config.map_id, "name of the map in the tile catalog")->capture_default_str();
   app.add_flag("-q,--quiet", quiet, "no status lines on stderr");
@@ -82,6 +98,11 @@ int main(int argc, char** argv) {
       if (!boat.empty()) config.boats.insert(boat);
     config.tiles.memory_budget_bytes = budget_mb * 1024 * 1024;
     if (!region.empty()) config.region = rivermap::service::parseServiceRegion(region);
+    config.watch_map_changes = !config.map_changes.changes_file.empty();
+    const auto changes_folder = std::filesystem::absolute(config.map_changes.changes_file).parent_path();
+    if (config.watch_map_changes && !std::filesystem::is_directory(changes_folder))
+      throw rivermap::InputError("--map-changes " + config.map_changes.changes_file.string() + ": folder " +
+                                 changes_folder.string() + " does not exist");
     rivermap::service::ShoreServer server(config);
     std::size_t stored = 0;
     for (const auto& tile : server.manifest().tiles) stored += tile.search.empty() ? 0 : 1;
@@ -116,6 +137,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "rivermap-server: tiles: %zu loads (%zu stored search structures read, %zu built), %.0f ms loading in all; "
                    "%zu prefetch tracks\n", t.loads, t.search_read, t.search_built, t.load_ms_total,
                    server.prefetchStats().tracks);
+    if (!quiet && server.mapChanges()) printMapChanges(*server.mapChanges(), config.map_changes.changes_file);
   } catch (const rivermap::InputError& error) {
     std::fprintf(stderr, "rivermap-server: %s\n", error.what());
     return 1;

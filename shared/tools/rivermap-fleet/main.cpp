@@ -28,7 +28,7 @@ using namespace std::chrono_literals;
 using rivermap::fleet::FleetBoat;
 
 struct Options {
-  std::string map, out = "fleet", profile;
+  std::string map, out = "fleet", profile, map_changes;
   std::vector<std::string> boats;
   double restart_after_s = 0.0, server_down_s = 3.0;
   int console_port = -1;  ///< negative: no console
@@ -58,6 +58,9 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--every", o.fleet.every, "each boat uploads every N-th sweep")->capture_default_str();
   app.add_option("--frames", o.fleet.frames, "sweeps per boat (0: the whole pass)");
   app.add_option("--workers", o.workers, "server worker threads")->capture_default_str();
+  app.add_option("--map-changes", o.map_changes,
+                 "the server watches the map for changes and writes their list to this JSON file, every second\n"
+                 "(rivermap-server --map-changes; docs/service.md, Map updates)");
   app.add_option("--restart-server-after", o.restart_after_s, "kill the server (SIGKILL) after this many seconds and start it again");
   app.add_option("--server-down", o.server_down_s, "how long the killed server stays down [s]")->capture_default_str();
   app.add_flag("--secure", o.secure,
@@ -164,6 +167,7 @@ class FleetServer {
                                   "--workers", std::to_string(o_.workers), "--boats", boat_names_};
     const auto security = fleet.securityArgs(kServerIdentity);
     argv.insert(argv.end(), security.begin(), security.end());
+    if (!o_.map_changes.empty()) argv.insert(argv.end(), {"--map-changes", o_.map_changes, "--map-changes-period", "1"});
     process_ = std::make_unique<rivermap::ChildProcess>(argv, fleet.env, (fleet.out / "server.log").string());
   }
   /// SIGKILL, `down_s` of silence, and a new server.

@@ -52,7 +52,7 @@ class BinaryReader {
     static_assert(Bitwise<T>::value);
     need(sizeof(T), field);
     T value;
-    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
+    std::memcpy(static_cast<void*>(&value), bytes_.data() + at_, sizeof(T));  // Bitwise: its bytes are its value
     at_ += sizeof(T);
     return value;
   }
@@ -63,7 +63,7 @@ class BinaryReader {
     if (count > max_count) fail(field, "holds " + std::to_string(count) + " elements, more than the " + std::to_string(max_count) + " allowed");
     need(count * sizeof(T), field);
     std::vector<T> values(static_cast<std::size_t>(count));  // count * sizeof(T) bytes are there: no huge allocation
-    if (count) std::memcpy(values.data(), bytes_.data() + at_, static_cast<std::size_t>(count) * sizeof(T));
+    if (count) std::memcpy(static_cast<void*>(values.data()), bytes_.data() + at_, static_cast<std::size_t>(count) * sizeof(T));
     at_ += static_cast<std::size_t>(count) * sizeof(T);
     return values;
   }

@@ -118,6 +118,7 @@ class ChangeEvidence {
   std::size_t mapVoxels() const { return map_.size(); }
 
  private:
+  friend struct ChangeEvidenceFile;  // reads and writes the votes
   struct DayVote {
     std::uint32_t boat = 0;
     std::int64_t day = 0;

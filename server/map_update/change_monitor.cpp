@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "server/map_update/change_evidence_file.hpp"
 #include "server/map_update/change_list_json.hpp"
 #include "shared/core/clocks.hpp"
 #include "shared/io/atomic_file.hpp"
@@ -15,7 +16,22 @@ ChangeMonitor::ChangeMonitor(const ChangeMonitorConfig& config, double tile_size
       free_space_(tile_size_m), evidence_(config.evidence) {
   if (config_.judge_additions_by_free_space)
     evidence_.setSeenFree([this](const Eigen::Vector3d& p_map) { return free_space_.seenFree(p_map); });
+  resume();
   thread_ = std::thread([this] { run(); });
+}
+
+std::filesystem::path evidenceFileOf(const std::filesystem::path& changes_file) {
+  return changes_file.string() + ".evidence";
+}
+
+void ChangeMonitor::resume() {
+  if (config_.changes_file.empty()) return;
+  const auto file = evidenceFileOf(config_.changes_file);
+  if (!std::filesystem::exists(file)) return;
+  stats_.resumed = ChangeEvidenceFile::decode(io::readFile(file), file.string(), map_version_, evidence_);
+  if (!stats_.resumed)
+    std::fprintf(stderr, "map changes: %s is the evidence of another map version: begun anew\n", file.string().c_str());
+  stats_.tracked_voxels = evidence_.trackedVoxels();
 }
 
 ChangeMonitor::~ChangeMonitor() {
@@ -130,7 +146,7 @@ void ChangeMonitor::loadTilesAround(const Eigen::Vector3d& sensor_m) {
 }
 
 void ChangeMonitor::writeList() {
-  std::string text;
+  std::string text, evidence;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto changes = evidence_.changes();
@@ -138,8 +154,10 @@ void ChangeMonitor::writeList() {
     for (const auto& c : changes) ++(c.persistent ? stats_.persistent : stats_.pending);
     if (config_.changes_file.empty()) return;
     text = changeListJson(changes, stats_, map_version_, tile_size_m_);
+    evidence = ChangeEvidenceFile::encode(evidence_, map_version_);
   }
-  try {
+  try {  // the evidence first: a list never names changes whose evidence is not on disk
+    io::writeFileAtomically(evidenceFileOf(config_.changes_file), evidence);
     io::writeFileAtomically(config_.changes_file, text);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "map changes: %s\n", error.what());

@@ -3,7 +3,8 @@
 // a copy, onto a bounded queue that one background thread feeds into the change evidence, so the request
 // path only copies. The thread reads the points and the OctoMap tree of the map's tiles the first time a scan
 // reaches them, and
-// rewrites the list of pending and persistent changes (change_list_json) every write_period_s and on stop.
+// rewrites the list of pending and persistent changes (change_list_json) every write_period_s and on stop,
+// and the evidence itself beside it (change_evidence_file: `<list>.evidence`), read again at the next start.
 // A full queue drops the scan (counted): the evidence needs many scans, not every one.
 #include <condition_variable>
 #include <deque>
@@ -21,7 +22,7 @@ namespace rivermap::map_update {
 
 struct ChangeMonitorConfig {
   ChangeEvidenceConfig evidence;
-  std::filesystem::path changes_file;  ///< the change list (JSON); empty: kept in memory only
+  std::filesystem::path changes_file;  ///< the change list (JSON), and the evidence beside it; empty: in memory only
   std::size_t queue_capacity = 64;
   double write_period_s = 10.0;
   /// Additions only where the map's survey saw free space (the tiles' .bt trees, map_free_space).
@@ -34,7 +35,11 @@ struct ChangeMonitorStats {
   double observe_ms = 0.0;  ///< spent voting, in all (the background thread's CPU)
   std::size_t tracked_voxels = 0, pending = 0, persistent = 0;
   std::string last_ignored_reason;
+  bool resumed = false;  ///< the evidence of an earlier run was read at start
 };
+
+/// Where the evidence of a change list is kept: `<list>.evidence`.
+std::filesystem::path evidenceFileOf(const std::filesystem::path& changes_file);
 
 /// What the monitor reads of a map tile: its points (map frame) and its OctoMap tree file.
 struct MapTileFiles {
@@ -46,6 +51,8 @@ using TileFilesLoader = std::function<MapTileFiles(map::TileId)>;
 
 class ChangeMonitor {
  public:
+  /// Reads the evidence an earlier run left beside the list (of the same map version; another version's is
+  /// left alone, logged, and overwritten); throws InputError naming the file and field when it cannot be read.
   ChangeMonitor(const ChangeMonitorConfig& config, double tile_size_m, long long map_version, TileFilesLoader load_tile);
   /// Stops the thread after the queued scans and writes the list a last time.
   ~ChangeMonitor();
@@ -71,6 +78,7 @@ class ChangeMonitor {
   void observe(const Scan& scan);
   void loadTilesAround(const Eigen::Vector3d& sensor_m);
   void writeList();
+  void resume();
 
   ChangeMonitorConfig config_;
   double tile_size_m_;

@@ -9,6 +9,7 @@
 
 #include "server/map_update/change_list_json.hpp"
 #include "server/map_update/change_monitor.hpp"
+#include "shared/core/input_error.hpp"
 #include "shared/io/atomic_file.hpp"
 #include "tests/map_update/box_river.hpp"
 
@@ -134,6 +135,59 @@ TEST_F(map_update_ChangeMonitor, ATileThatFailsToLoadLeavesTheRest) {
   monitor.drain();
   EXPECT_GT(monitor.stats().used + monitor.stats().ignored, 0u);
   EXPECT_EQ(monitor.stats().tiles_read, tiles_.size() - 1);
+}
+
+TEST_F(map_update_ChangeMonitor, ResumesTheEvidenceOfAnEarlierRunOfTheSameMap) {
+  ChangeMonitorConfig config = withoutTrees();
+  config.changes_file = folder_ / "map_changes.json";
+  config.queue_capacity = 1000;
+  {  // day 0: three boats, then the server stops
+    ChangeMonitor monitor(config, kTileSize_m, 7, loader());
+    EXPECT_FALSE(monitor.stats().resumed);
+    for (const char* boat : {"boat-1", "boat-2", "boat-3"}) sail(monitor, boat, 0);
+  }
+  ASSERT_TRUE(std::filesystem::exists(evidenceFileOf(config.changes_file)));
+  std::size_t persistent = 0;
+  {  // day 1 on a restarted server: both days count
+    ChangeMonitor monitor(config, kTileSize_m, 7, loader());
+    EXPECT_TRUE(monitor.stats().resumed);
+    EXPECT_GT(monitor.stats().tracked_voxels, 100u);
+    for (const char* boat : {"boat-1", "boat-2", "boat-3"}) sail(monitor, boat, 1);
+    monitor.drain();
+    for (const auto& c : monitor.changes()) persistent += c.persistent;
+  }
+  EXPECT_EQ(persistent, 3u);
+  {  // a rebuilt map (version 8): the old evidence is not its evidence
+    ChangeMonitor monitor(config, kTileSize_m, 8, loader());
+    EXPECT_FALSE(monitor.stats().resumed);
+    EXPECT_TRUE(monitor.changes().empty());
+  }
+}
+
+TEST_F(map_update_ChangeMonitor, ADamagedEvidenceFileIsRefusedNamingTheFileAndField) {
+  ChangeMonitorConfig config = withoutTrees();
+  config.changes_file = folder_ / "map_changes.json";
+  {
+    ChangeMonitor monitor(config, kTileSize_m, 7, loader());
+    sail(monitor, "boat-1", 0);
+  }
+  const auto file = evidenceFileOf(config.changes_file);
+  const std::string whole = io::readFile(file);
+  const auto refused = [&](const std::string& bytes, const std::string& field) {
+    io::writeFileAtomically(file, bytes);
+    try {
+      ChangeMonitor monitor(config, kTileSize_m, 7, loader());
+      ADD_FAILURE() << "accepted an evidence file damaged at " << field;
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(file.string()), std::string::npos) << error.what();
+      EXPECT_NE(std::string(error.what()).find("field " + field), std::string::npos) << error.what();
+    }
+  };
+  refused(whole.substr(0, whole.size() / 2), "");  // cut short: whichever field it ends in
+  refused("not an evidence file at all", "magic");
+  std::string other_voxel = whole;
+  other_voxel[8 + 24 + 4 + 4 + 8] ^= 0x40;  // a byte of voxel_m (after the magic's count and text, version, mark, map version)
+  refused(other_voxel, "voxel_m");
 }
 
 TEST(map_update_ChangeListJson, UtcDatesAndTimes) {

@@ -59,8 +59,9 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--frames", o.fleet.frames, "sweeps per boat (0: the whole pass)");
   app.add_option("--workers", o.workers, "server worker threads")->capture_default_str();
   app.add_option("--map-changes", o.map_changes,
-                 "the server watches the map for changes and writes their list to this JSON file, every second\n"
-                 "(rivermap-server --map-changes; docs/service.md, Map updates)");
+                 "the server watches the map for changes and writes their list to this JSON file, every second, and its\n"
+                 "evidence beside it (FILE.evidence); both are removed first (rivermap-server --map-changes; docs/service.md,\n"
+                 "Map updates)");
   app.add_option("--restart-server-after", o.restart_after_s, "kill the server (SIGKILL) after this many seconds and start it again");
   app.add_option("--server-down", o.server_down_s, "how long the killed server stays down [s]")->capture_default_str();
   app.add_flag("--secure", o.secure,
@@ -158,6 +159,10 @@ class FleetServer {
  public:
   FleetServer(const Options& o, std::string boat_names) : o_(o), boat_names_(std::move(boat_names)) {
     fs::remove(o.fleet.out / "server.log");
+    if (!o.map_changes.empty()) {  // a fleet run's server watches its map from nothing (a restart within the run resumes)
+      fs::remove(o.map_changes);
+      fs::remove(o.map_changes + ".evidence");
+    }
     start();
   }
   void start() {

@@ -4,12 +4,12 @@
 // to cut the file to (4 bytes, little-endian, modulo the file size + 1; 0xFFFFFFFF keeps it whole) and then
 // (offset: 2 bytes, value: 1 byte) patches. What the reader accepts is then listed and voted on again: a
 // boat index or count the checks let through would read out of bounds here, under ASan.
-#include <cstring>
 #include <string>
 #include <vector>
 
 #include "server/map_update/change_evidence_file.hpp"
 #include "shared/core/input_error.hpp"
+#include "tests/fuzz/fuzz_input.hpp"
 
 namespace {
 
@@ -51,15 +51,7 @@ const std::string& reference() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string bytes = reference();
-  if (size >= 4) {
-    std::uint32_t cut = 0;
-    std::memcpy(&cut, data, 4);
-    if (cut != 0xFFFFFFFFu) bytes.resize(cut % (bytes.size() + 1));
-    for (std::size_t i = 4; i + 3 <= size; i += 3) {
-      const std::size_t offset = data[i] | (static_cast<std::size_t>(data[i + 1]) << 8);
-      if (offset < bytes.size()) bytes[offset] = static_cast<char>(data[i + 2]);
-    }
-  }
+  rivermap::fuzz::cutAndPatch(bytes, data, size);
   ChangeEvidence evidence;
   evidence.addMapPoints(wall());
   try {

@@ -5,7 +5,6 @@
 // What the reader accepts is then queried at every voxel and grid cell it claims to hold: an offset the
 // checks let through would read out of bounds here, under ASan.
 #include <cmath>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -70,15 +69,7 @@ void query(const MapTile& tile) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const Reference& r = reference();
   std::string bytes = r.bytes;
-  if (size >= 4) {
-    std::uint32_t cut = 0;
-    std::memcpy(&cut, data, 4);
-    if (cut != 0xFFFFFFFFu) bytes.resize(cut % (bytes.size() + 1));
-    for (std::size_t i = 4; i + 3 <= size; i += 3) {
-      const std::size_t offset = data[i] | (static_cast<std::size_t>(data[i + 1]) << 8);
-      if (offset < bytes.size()) bytes[offset] = static_cast<char>(data[i + 2]);
-    }
-  }
+  rivermap::fuzz::cutAndPatch(bytes, data, size);
   rivermap::fuzz::MemoryFile file(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   try {
     if (const auto tile = rivermap::map_store::readTileSearchFile(file.path(), {0, 0}, r.geometry, r.config)) query(*tile);

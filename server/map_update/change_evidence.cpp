@@ -267,6 +267,7 @@ void ChangeEvidence::forgetStalePending(std::int64_t today) {
 
 // A (boat, day) votes for the change when most of its scans saw it.
 ChangeEvidence::VoxelVerdict ChangeEvidence::verdictOf(const Tracked& tracked) const {
+  if (tracked.votes.empty()) return {};
   std::set<std::uint32_t> boats;
   std::set<std::int64_t> days;
   std::int64_t latest_day = tracked.votes.front().day;

@@ -72,7 +72,8 @@ bool ChangeEvidenceFile::decode(const std::string& bytes, const std::string& sou
     ChangeEvidence::Tracked& t = loaded.tracked_[key];
     t.map_occupied = in.get<std::uint8_t>("map_occupied") != 0;
     const auto votes = in.get<std::uint64_t>("votes");
-    if (votes > evidence.config_.max_votes_per_voxel) in.fail("votes", "is " + std::to_string(votes) + ", more than the voxel keeps");
+    if (votes == 0 || votes > evidence.config_.max_votes_per_voxel)
+      in.fail("votes", "is " + std::to_string(votes) + ", not within 1 .. " + std::to_string(evidence.config_.max_votes_per_voxel));
     for (std::uint64_t j = 0; j < votes; ++j) {
       ChangeEvidence::DayVote v;
       v.boat = in.get<std::uint32_t>("vote_boat");

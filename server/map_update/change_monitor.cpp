@@ -75,7 +75,7 @@ ChangeMonitorStats ChangeMonitor::stats() const {
 }
 
 std::vector<MapChange> ChangeMonitor::changes() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(evidence_mutex_);
   return evidence_.changes();
 }
 
@@ -106,21 +106,27 @@ void ChangeMonitor::run() {
   }
 }
 
-// The evidence is this thread's; changes() reads it under the mutex, so votes are cast under it too (they
-// take milliseconds; offer() waits that long at most).
+// The evidence has its own mutex (changes() reads it from other threads): a vote takes milliseconds, and
+// offer(), on the request path, must not wait for one.
 void ChangeMonitor::observe(const Scan& scan) {
   loadTilesAround(scan.T_map_sensor.translation());
-  std::lock_guard<std::mutex> lock(mutex_);
   const double start_s = steadySeconds();
-  const ObservationResult result = evidence_.observe({scan.boat_id, scan.stamp_s, scan.T_map_sensor, &scan.points_sensor});
+  ObservationResult result;
+  std::size_t tracked = 0;
+  {
+    std::lock_guard<std::mutex> lock(evidence_mutex_);
+    result = evidence_.observe({scan.boat_id, scan.stamp_s, scan.T_map_sensor, &scan.points_sensor});
+    tracked = evidence_.trackedVoxels();
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
   stats_.observe_ms += 1e3 * (steadySeconds() - start_s);
+  stats_.tracked_voxels = tracked;
   if (result.used) {
     ++stats_.used;
   } else {
     ++stats_.ignored;
     stats_.last_ignored_reason = scan.boat_id + ": " + result.reason;
   }
-  stats_.tracked_voxels = evidence_.trackedVoxels();
 }
 
 // The tiles within the evidence's range of the sensor, each read once.
@@ -139,23 +145,32 @@ void ChangeMonitor::loadTilesAround(const Eigen::Vector3d& sensor_m) {
         std::fprintf(stderr, "map changes: %s\n", error.what());
         tile.points_map.clear();
       }
+      {
+        std::lock_guard<std::mutex> lock(evidence_mutex_);
+        evidence_.addMapPoints(tile.points_map);
+      }
       std::lock_guard<std::mutex> lock(mutex_);
-      evidence_.addMapPoints(tile.points_map);
       if (!tile.points_map.empty()) ++stats_.tiles_read;
     }
 }
 
 void ChangeMonitor::writeList() {
-  std::string text, evidence;
+  std::vector<MapChange> changes;
+  std::string evidence;
+  {  // offer() waits for neither the listing nor the encoding: they hold the evidence's mutex only
+    std::lock_guard<std::mutex> lock(evidence_mutex_);
+    changes = evidence_.changes();
+    if (!config_.changes_file.empty()) evidence = ChangeEvidenceFile::encode(evidence_, map_version_);
+  }
+  ChangeMonitorStats stats;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto changes = evidence_.changes();
     stats_.pending = stats_.persistent = 0;
     for (const auto& c : changes) ++(c.persistent ? stats_.persistent : stats_.pending);
-    if (config_.changes_file.empty()) return;
-    text = changeListJson(changes, stats_, map_version_, tile_size_m_);
-    evidence = ChangeEvidenceFile::encode(evidence_, map_version_);
+    stats = stats_;
   }
+  if (config_.changes_file.empty()) return;
+  const std::string text = changeListJson(changes, stats, map_version_, tile_size_m_);
   try {  // the evidence first: a list never names changes whose evidence is not on disk
     io::writeFileAtomically(evidenceFileOf(config_.changes_file), evidence);
     io::writeFileAtomically(config_.changes_file, text);

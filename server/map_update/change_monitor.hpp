@@ -85,7 +85,8 @@ class ChangeMonitor {
   long long map_version_;
   TileFilesLoader load_tile_;
   MapFreeSpace free_space_;  // the thread's alone
-  ChangeEvidence evidence_;  // the thread's alone, but for changes() under mutex_
+  mutable std::mutex evidence_mutex_;  // evidence_ (never held with mutex_)
+  ChangeEvidence evidence_;
   std::set<map::TileId> tiles_read_;
 
   mutable std::mutex mutex_;

@@ -30,6 +30,13 @@ void printMapChanges(const rivermap::map_update::ChangeMonitor& monitor, const s
                m.tracked_voxels, file.string().c_str());
 }
 
+/// The --map-changes file's folder must exist (the list and its evidence are written there while serving).
+void checkChangesFolder(const std::filesystem::path& changes_file) {
+  const auto folder = std::filesystem::absolute(changes_file).parent_path();
+  if (!std::filesystem::is_directory(folder))
+    throw rivermap::InputError("--map-changes " + changes_file.string() + ": folder " + folder.string() + " does not exist");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -99,10 +106,7 @@ int main(int argc, char** argv) {
     config.tiles.memory_budget_bytes = budget_mb * 1024 * 1024;
     if (!region.empty()) config.region = rivermap::service::parseServiceRegion(region);
     config.watch_map_changes = !config.map_changes.changes_file.empty();
-    const auto changes_folder = std::filesystem::absolute(config.map_changes.changes_file).parent_path();
-    if (config.watch_map_changes && !std::filesystem::is_directory(changes_folder))
-      throw rivermap::InputError("--map-changes " + config.map_changes.changes_file.string() + ": folder " +
-                                 changes_folder.string() + " does not exist");
+    if (config.watch_map_changes) checkChangesFolder(config.map_changes.changes_file);
     rivermap::service::ShoreServer server(config);
     std::size_t stored = 0;
     for (const auto& tile : server.manifest().tiles) stored += tile.search.empty() ? 0 : 1;

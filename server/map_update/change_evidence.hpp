@@ -1,10 +1,11 @@
 #pragma once
 // Evidence that the river has changed since its map was built, voxel by voxel, from the fleet's verified scans
 // (docs/service.md, "Map updates"). Each scan, placed in the map by the server's verified answer, votes once
-// per voxel: occupied where it has returns, free where its rays pass before their ends and no return lies in
-// the voxel or next to it (a voxel at a surface's edge is mostly air that rays graze). A vote that disagrees
-// with the map (returns where the map has nothing near, rays through what the map holds) starts tracking the
-// voxel; from then on each of its votes is counted, per boat and UTC day, agreeing or not.
+// per voxel within the height limits: occupied where it has returns, free where its rays pass through the
+// surface the map has in the voxel before their ends and no return lies in the voxel or next to it (a voxel at
+// a surface's edge is mostly air that rays graze). A vote that disagrees with the map (returns where the map
+// has nothing near and its survey saw free space, rays through what the map holds) starts tracking the voxel;
+// from then on each of its votes is counted, per boat and UTC day, agreeing or not.
 //
 // A voxel has changed persistently once min_boats boats on min_days days saw the change, at least
 // min_agreement of all (boat, day) votes and of the latest day's saw it. So one boat's pass never changes the
@@ -14,8 +15,8 @@
 // later scans happen not to see).
 #include <Eigen/Geometry>
 #include <climits>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <cstdint>
 #include <string>
 #include <unordered_map>

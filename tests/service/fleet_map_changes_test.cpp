@@ -98,8 +98,9 @@ TEST_F(service_FleetMapChanges, NothingIsPersistentAfterOneDayOfChange) {
   for (const auto& change : list_.at("changes")) EXPECT_EQ(change.at("state"), "pending") << change.dump();
 }
 
-// Measured 2026-12-21: three changes of 17-54 voxels, each at a moored boat that came or went (one arrived,
-// two gone; 6 came or went in all), and three of 4-7 voxels on walls and at a moored boat that stayed.
+// Measured 2026-12-21 over three runs: three changes of 16-58 voxels, each at a moored boat that came or went
+// (one arrived, two gone; 6 came or went in all), and one to three of 4-7 voxels on walls and at a moored boat
+// that stayed.
 TEST_F(service_FleetMapChanges, TheLargeChangesAreMooredBoatsThatCameOrWent) {
   const auto moved = changedMooredBoats(1.0);
   ASSERT_FALSE(moved.empty());

@@ -14,6 +14,16 @@ constexpr std::uint32_t kMinPointsToFree = 3;
 
 std::int64_t utcDay(double stamp_s) { return static_cast<std::int64_t>(std::floor(stamp_s / kSecondsPerDay)); }
 
+/// Calls visit(key) for v and its 26 neighbours until it returns true; whether one did.
+template <typename Visit>
+bool anyInNeighbourhood(const Eigen::Vector3i& v, Visit&& visit) {
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz)
+        if (visit(packVoxel(v + Eigen::Vector3i(dx, dy, dz)))) return true;
+  return false;
+}
+
 /// Groups `keys` into 26-connected components (each sorted; components in the order of their smallest key).
 std::vector<std::vector<VoxelKey>> connectedGroups(const std::unordered_set<VoxelKey>& keys) {
   std::vector<VoxelKey> ordered(keys.begin(), keys.end());
@@ -24,13 +34,10 @@ std::vector<std::vector<VoxelKey>> connectedGroups(const std::unordered_set<Voxe
     if (!seen.insert(start).second) continue;
     std::vector<VoxelKey> group{start};
     for (std::size_t next = 0; next < group.size(); ++next) {
-      const Eigen::Vector3i v = unpackVoxel(group[next]);
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            const VoxelKey neighbour = packVoxel(v + Eigen::Vector3i(dx, dy, dz));
-            if (keys.count(neighbour) && seen.insert(neighbour).second) group.push_back(neighbour);
-          }
+      anyInNeighbourhood(unpackVoxel(group[next]), [&](VoxelKey neighbour) {
+        if (keys.count(neighbour) && seen.insert(neighbour).second) group.push_back(neighbour);
+        return false;  // every neighbour
+      });
     }
     std::sort(group.begin(), group.end());
     groups.push_back(std::move(group));
@@ -51,21 +58,14 @@ void ChangeEvidence::addMapPoints(const std::vector<Eigen::Vector3f>& points_map
 }
 
 bool ChangeEvidence::nearMap(const Eigen::Vector3i& v) const {
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz)
-        if (map_.count(packVoxel(v + Eigen::Vector3i(dx, dy, dz)))) return true;
-  return false;
+  return anyInNeighbourhood(v, [this](VoxelKey key) { return map_.count(key) > 0; });
 }
 
 bool ChangeEvidence::hitNear(const Eigen::Vector3i& v) const {
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) {
-        const auto found = scan_.find(packVoxel(v + Eigen::Vector3i(dx, dy, dz)));
-        if (found != scan_.end() && found->second.hits > 0) return true;
-      }
-  return false;
+  return anyInNeighbourhood(v, [this](VoxelKey key) {
+    const auto found = scan_.find(key);
+    return found != scan_.end() && found->second.hits > 0;
+  });
 }
 
 std::uint32_t ChangeEvidence::boatIndex(const std::string& boat_id) {

@@ -78,6 +78,8 @@ void OnboardRuntime::fetchTiles(const Eigen::Vector3d& position_m) {
   if (!tiles_ || !link_) return;
   if (auto catalog = link_->takeCatalog()) {
     tile_size_m_ = catalog->tile_size_m;
+    // A new map version (the fleet's changes applied on shore): ask now for the tiles that changed.
+    if (catalog_map_version_ != 0 && catalog->map_version != catalog_map_version_) next_tile_request_host_s_ = 0.0;
     catalog_map_version_ = catalog->map_version;
   }
   link_->takeChunks([&](const rivermap_msg_TileChunk& chunk) { tiles_->accept(chunk); });

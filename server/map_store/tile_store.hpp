@@ -3,7 +3,9 @@
 // SHA-256 in map.json, their search structures (MapTile) read from the map (tile_search_file) or, when it
 // has none for these settings, built once, and kept within a memory budget, least
 // recently used out. Readers on many threads share tiles through shared_ptr: an evicted tile stays alive
-// for the readers still holding it, and a tile two readers want at once is loaded once.
+// for the readers still holding it, and a tile two readers want at once is loaded once. reload() takes the
+// folder's next version (a map update) while readers go on: tiles whose version and files are unchanged stay
+// loaded as they are, the others are read anew when next asked for.
 #include <Eigen/Core>
 #include <chrono>
 #include <filesystem>
@@ -40,7 +42,8 @@ class TileStore {
   /// Reads map.json (throws InputError naming the file and field).
   TileStore(std::filesystem::path map_folder, TileStoreConfig config);
 
-  const map::MapManifest& manifest() const { return manifest_; }
+  /// The map.json in use: a snapshot that stays valid (and unchanged) across a reload.
+  std::shared_ptr<const map::MapManifest> manifest() const;
   const MapTileGeometry& geometry() const { return geometry_; }
   const std::filesystem::path& folder() const { return folder_; }
 
@@ -60,23 +63,33 @@ class TileStore {
 
   TileStoreStats stats() const;
 
+  /// Reads map.json again (InputError naming the file and field; the store then stays on its version). Tiles
+  /// whose version and checksums are the same stay loaded; changed and removed ones are dropped. Geometry
+  /// (tile size, voxel, band) must be unchanged: std::invalid_argument otherwise. Returns the tiles dropped.
+  std::size_t reload();
+
  private:
   struct Entry {
     std::shared_future<std::shared_ptr<const MapTile>> tile;
     std::size_t bytes = 0;
     std::list<map::TileId>::iterator lru;  ///< position in lru_ (front = most recent)
+    std::uint64_t load_id = 0;             ///< which load filled it (a reload may drop a slot mid-load)
+    std::string pcd_sha256;                ///< of the version it was loaded from
+    long long version = 0;
   };
+  void dropSlot(std::map<map::TileId, Entry>::iterator slot);  // with mutex_ held
   std::shared_ptr<const MapTile> load(const map::TileEntry& entry);
   void evictOverBudget();  // with mutex_ held
 
   std::filesystem::path folder_;
   TileStoreConfig config_;
-  map::MapManifest manifest_;
   MapTileGeometry geometry_;
 
   mutable std::mutex mutex_;
+  std::shared_ptr<const map::MapManifest> manifest_;
   std::map<map::TileId, Entry> loaded_;
   std::list<map::TileId> lru_;
+  std::uint64_t loads_begun_ = 0;
   TileStoreStats stats_;
 };
 

@@ -165,11 +165,16 @@ void ChangeEvidence::castVotes(std::uint32_t boat, std::int64_t day, double stam
 
 // The returns of tracked added voxels: the geometry a new tile version would take.
 void ChangeEvidence::keepAddedReturns() {
-  for (const auto& [key, p] : off_map_returns_) {
-    const auto found = tracked_.find(key);
+  for (const auto& key_and_return : off_map_returns_) {
+    const Eigen::Vector3f& p = key_and_return.second;  // a plain reference: C++17 lambdas cannot capture bindings
+    const auto found = tracked_.find(key_and_return.first);
     if (found == tracked_.end()) continue;
     found->second.returns.add(p);
-    if (found->second.points_m.size() < config_.points_per_voxel) found->second.points_m.push_back(p);
+    auto& kept = found->second.points_m;
+    if (kept.size() >= config_.points_per_voxel) continue;
+    const float spacing2 = static_cast<float>(config_.kept_point_spacing_m * config_.kept_point_spacing_m);
+    if (std::none_of(kept.begin(), kept.end(), [&](const Eigen::Vector3f& q) { return (q - p).squaredNorm() < spacing2; }))
+      kept.push_back(p);
   }
 }
 

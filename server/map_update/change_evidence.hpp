@@ -53,7 +53,10 @@ struct ChangeEvidenceConfig {
   double min_agreement = 0.8;         ///< share of (boat, day) votes that saw the change, overall and on the latest day
   std::size_t min_change_voxels = 4;  ///< fewer connected changed voxels are noise, not a change
   double min_on_map_share = 0.6;      ///< a scan with fewer of its returns on the map's surfaces is misplaced: ignored
-  std::size_t points_per_voxel = 16;  ///< returns kept per added voxel: the geometry of the new tile's points
+  // Returns kept per added voxel, at least kept_point_spacing_m apart: the points the new tile version gets
+  // (25: a 0.5 m voxel's face at the map's 0.1 m voxels).
+  std::size_t points_per_voxel = 25;
+  double kept_point_spacing_m = 0.1;
   std::size_t max_votes_per_voxel = 256;  ///< more (boat, day) votes: the oldest day's are forgotten
   int pending_expiry_days = 7;  ///< a voxel not persistent and seen changed on none of the last this many days is forgotten
 };

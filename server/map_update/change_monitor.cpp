@@ -11,9 +11,10 @@
 namespace rivermap::map_update {
 
 ChangeMonitor::ChangeMonitor(const ChangeMonitorConfig& config, double tile_size_m, long long map_version,
-                             TileFilesLoader load_tile)
+                             TileFilesLoader load_tile, MapUpdater update_map)
     : config_(config), tile_size_m_(tile_size_m), map_version_(map_version), load_tile_(std::move(load_tile)),
-      free_space_(tile_size_m), evidence_(config.evidence) {
+      update_map_(std::move(update_map)), free_space_(tile_size_m), evidence_(config.evidence) {
+  stats_.map_version = map_version;
   if (config_.judge_additions_by_free_space)
     evidence_.setSeenFree([this](const Eigen::Vector3d& p_map) { return free_space_.seenFree(p_map); });
   resume();
@@ -97,6 +98,7 @@ void ChangeMonitor::run() {
     const bool done = stop_ && queue_.empty();
     if (done || steadySeconds() - last_write_s >= config_.write_period_s) {
       lock.unlock();
+      applyPersistent();
       writeList();
       last_write_s = steadySeconds();
       lock.lock();
@@ -152,6 +154,50 @@ void ChangeMonitor::loadTilesAround(const Eigen::Vector3d& sensor_m) {
       std::lock_guard<std::mutex> lock(mutex_);
       if (!tile.points_map.empty()) ++stats_.tiles_read;
     }
+}
+
+// The persistent changes as the map's next version; their evidence is spent (the map now holds them). A
+// failed write is logged and tried again at the next period, the evidence kept.
+void ChangeMonitor::applyPersistent() {
+  if (!update_map_) return;
+  std::vector<MapChange> persistent;
+  {
+    std::lock_guard<std::mutex> lock(evidence_mutex_);
+    for (auto& change : evidence_.changes())
+      if (change.persistent) persistent.push_back(std::move(change));
+  }
+  if (persistent.empty()) return;
+  MapUpdateSummary summary;
+  try {
+    summary = update_map_(persistent);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "map changes: %zu persistent changes not applied: %s\n", persistent.size(), error.what());
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(evidence_mutex_);
+    for (const auto& change : persistent) evidence_.applied(change);  // also those that touched no tile: spent
+  }
+  if (!summary.changed) return;
+  map_version_ = summary.map_version;
+  if (config_.judge_additions_by_free_space) {  // the edited tiles' trees now hold what the fleet saw
+    std::vector<map::TileId> edited = summary.tiles_changed;
+    edited.insert(edited.end(), summary.tiles_added.begin(), summary.tiles_added.end());
+    for (const map::TileId id : edited) {
+      try {
+        const MapTileFiles tile = load_tile_(id);
+        if (!tile.bt_file.empty()) free_space_.addTile(id, tile.bt_file);
+      } catch (const std::exception& error) {
+        std::fprintf(stderr, "map changes: %s\n", error.what());
+      }
+    }
+  }
+  std::fprintf(stderr, "map changes: map version %lld written: %zu changes, %zu tiles changed, %zu added, %zu points added, %zu removed\n",
+               summary.map_version, summary.records.size(), summary.tiles_changed.size(), summary.tiles_added.size(),
+               summary.points_added, summary.points_removed);
+  std::lock_guard<std::mutex> lock(mutex_);
+  stats_.changes_applied += summary.records.size();
+  stats_.map_version = summary.map_version;
 }
 
 void ChangeMonitor::writeList() {

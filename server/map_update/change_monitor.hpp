@@ -5,7 +5,9 @@
 // reaches them, and
 // rewrites the list of pending and persistent changes (change_list_json) every write_period_s and on stop,
 // and the evidence itself beside it (change_evidence_file: `<list>.evidence`), read again at the next start.
-// A full queue drops the scan (counted): the evidence needs many scans, not every one.
+// A full queue drops the scan (counted): the evidence needs many scans, not every one. Given a MapUpdater,
+// the thread also applies the persistent changes it finds at each write (a new map version) and from then on
+// judges against that version.
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include <thread>
 
 #include "server/map_update/change_evidence.hpp"
+#include "server/map_update/map_change_writer.hpp"
 #include "server/map_update/map_free_space.hpp"
 #include "shared/map/tile_id.hpp"
 
@@ -34,6 +37,8 @@ struct ChangeMonitorStats {
   std::size_t tiles_read = 0;
   double observe_ms = 0.0;  ///< spent voting, in all (the background thread's CPU)
   std::size_t tracked_voxels = 0, pending = 0, persistent = 0;
+  std::size_t changes_applied = 0;  ///< persistent changes written into new map versions
+  long long map_version = 0;        ///< the version the evidence is of
   std::string last_ignored_reason;
   bool resumed = false;  ///< the evidence of an earlier run was read at start
 };
@@ -48,12 +53,16 @@ struct MapTileFiles {
 };
 /// The map's tile by id (empty for a tile the map does not have; may throw, e.g. a corrupt tile).
 using TileFilesLoader = std::function<MapTileFiles(map::TileId)>;
+/// Writes the map's next version with the persistent changes (writeMapUpdate) and serves it; may throw.
+using MapUpdater = std::function<MapUpdateSummary(const std::vector<MapChange>& persistent)>;
 
 class ChangeMonitor {
  public:
   /// Reads the evidence an earlier run left beside the list (of the same map version; another version's is
   /// left alone, logged, and overwritten); throws InputError naming the file and field when it cannot be read.
-  ChangeMonitor(const ChangeMonitorConfig& config, double tile_size_m, long long map_version, TileFilesLoader load_tile);
+  /// `update_map` empty: changes are listed, never applied.
+  ChangeMonitor(const ChangeMonitorConfig& config, double tile_size_m, long long map_version, TileFilesLoader load_tile,
+                MapUpdater update_map = {});
   /// Stops the thread after the queued scans and writes the list a last time.
   ~ChangeMonitor();
   ChangeMonitor(const ChangeMonitor&) = delete;
@@ -78,12 +87,14 @@ class ChangeMonitor {
   void observe(const Scan& scan);
   void loadTilesAround(const Eigen::Vector3d& sensor_m);
   void writeList();
+  void applyPersistent();
   void resume();
 
   ChangeMonitorConfig config_;
   double tile_size_m_;
   long long map_version_;
   TileFilesLoader load_tile_;
+  MapUpdater update_map_;
   MapFreeSpace free_space_;  // the thread's alone
   mutable std::mutex evidence_mutex_;  // evidence_ (never held with mutex_)
   ChangeEvidence evidence_;

@@ -1,12 +1,6 @@
 #include "server/mapping/map_folder_writer.hpp"
 
-#include <fcntl.h>
-#include <stdio.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <ctime>
 #include <optional>
 
@@ -14,6 +8,7 @@
 #include "server/mapping/projection_match.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/io/atomic_file.hpp"
+#include "shared/io/folder_exchange.hpp"
 #include "shared/io/lidar_pcd.hpp"
 #include "shared/map/autoware_metadata.hpp"
 #include "shared/map/map_folder.hpp"
@@ -45,37 +40,6 @@ std::optional<map::MapManifest> existingMap(const fs::path& folder) {
   return std::nullopt;
 }
 
-/// Removes the staging folder unless released (an error before the exchange leaves nothing behind).
-class StagingFolder {
- public:
-  explicit StagingFolder(fs::path path) : path_(std::move(path)) {
-    fs::remove_all(path_);
-    fs::create_directories(path_ / map::kTilesFolder);
-  }
-  ~StagingFolder() {
-    std::error_code ignored;
-    if (!path_.empty()) fs::remove_all(path_, ignored);
-  }
-  StagingFolder(const StagingFolder&) = delete;
-  StagingFolder& operator=(const StagingFolder&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-/// Swaps the two folders in one step where the filesystem can (Linux renameat2); otherwise two renames with a
-/// moment in between where `folder` does not exist.
-void exchange(const fs::path& staging, const fs::path& folder) {
-  if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, folder.c_str(), RENAME_EXCHANGE) == 0) return;
-  if (errno != EINVAL && errno != ENOSYS)
-    throw std::runtime_error("cannot exchange " + staging.string() + " and " + folder.string() + ": " + std::strerror(errno));
-  const fs::path aside = folder.string() + ".old-" + std::to_string(::getpid());
-  fs::rename(folder, aside);
-  fs::rename(staging, folder);
-  fs::rename(aside, staging);
-}
-
 }  // namespace
 
 void checkOutputFolder(const fs::path& folder, const geo::ProjectionSpec& projection) {
@@ -92,7 +56,8 @@ WriteSummary writeMapFolder(const fs::path& folder_in, const BuiltMap& built) {
   checkOutputFolder(target, built.projection);
   const auto old = existingMap(target);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  StagingFolder staging(target.string() + ".partial-" + std::to_string(::getpid()));
+  io::StagingFolder staging(target);
+  fs::create_directories(staging.path() / map::kTilesFolder);
 
   map::MapManifest manifest;
   manifest.built_utc = utcNow();
@@ -155,8 +120,7 @@ WriteSummary writeMapFolder(const fs::path& folder_in, const BuiltMap& built) {
   map::writeAutowareMetadata(staging.path() / map::kAutowareMetadataFile, ids, manifest.tile_size_m);
   map::writeMapManifest(staging.path() / map::kManifestFile, manifest);  // last: a folder with map.json is complete
 
-  if (fs::exists(target)) exchange(staging.path(), target);  // staging now holds the old map, removed below
-  else fs::rename(staging.path(), target);
+  staging.replace(target);  // staging now holds the old map, removed when it goes
   return summary;
 }
 

@@ -64,14 +64,20 @@ ShoreServer::ShoreServer(ShoreServerConfig config)
   if (config_.watch_map_changes) {
     // The map holds its height band only: what lies above or below it is not the map's to change.
     auto& evidence = config_.map_changes.evidence;
-    evidence.min_z_m = std::max(evidence.min_z_m, store_.manifest().band.map_z_min_m);
-    evidence.max_z_m = std::min(evidence.max_z_m, store_.manifest().band.map_z_max_m);
+    const auto manifest = store_.manifest();
+    evidence.min_z_m = std::max(evidence.min_z_m, manifest->band.map_z_min_m);
+    evidence.max_z_m = std::min(evidence.max_z_m, manifest->band.map_z_max_m);
+    map_update::MapUpdater updater;
+    if (config_.apply_map_changes) updater = [this](const std::vector<map_update::MapChange>& persistent) { return updateMap(persistent); };
     map_changes_ = std::make_unique<map_update::ChangeMonitor>(
-        config_.map_changes, store_.manifest().tile_size_m, store_.manifest().map_version, [this](map::TileId id) {
-          const map::TileEntry* entry = store_.manifest().findTile(id);
+        config_.map_changes, manifest->tile_size_m, manifest->map_version,
+        [this](map::TileId id) {
+          const auto current = store_.manifest();
+          const map::TileEntry* entry = current->findTile(id);
           if (!entry) return map_update::MapTileFiles{};
           return map_update::MapTileFiles{map::readTilePoints(store_.folder(), *entry), store_.folder() / entry->bt};
-        });
+        },
+        std::move(updater));
   }
   const std::size_t workers = std::max<std::size_t>(1, config_.workers);
   for (std::size_t i = 0; i < workers; ++i)
@@ -94,8 +100,20 @@ ShoreServerCounters ShoreServer::counters() const {
   return counters_;
 }
 
+map_update::MapUpdateSummary ShoreServer::updateMap(const std::vector<map_update::MapChange>& persistent) {
+  map_update::MapUpdateSummary summary =
+      map_update::writeMapUpdate(config_.map_folder, persistent, config_.map_changes.evidence.voxel_m, config_.tiles.tile);
+  if (summary.changed) {
+    const std::size_t dropped = store_.reload();
+    std::fprintf(stderr, "rivermap-server: serving map version %lld (%zu loaded tiles to read again)\n", summary.map_version, dropped);
+    catalog_changed_ = true;
+  }
+  return summary;
+}
+
 void ShoreServer::publishCatalog() {
-  const auto& manifest = store_.manifest();
+  const auto snapshot = store_.manifest();
+  const auto& manifest = *snapshot;
   std::vector<rivermap_msg_CatalogTile> tiles(manifest.tiles.size());
   for (std::size_t i = 0; i < tiles.size(); ++i) {
     const auto& entry = manifest.tiles[i];
@@ -165,7 +183,7 @@ void ShoreServer::reject(const char* boat_id, std::uint32_t request_id, const ri
   dds::copyBounded(correction.reason, reason);
   correction.scan_stamp = stamp;
   correction.pose.pose.orientation_xyzw[3] = 1.0;
-  correction.map_version = static_cast<std::uint32_t>(store_.manifest().map_version);
+  correction.map_version = static_cast<std::uint32_t>(store_.manifest()->map_version);
   dds_write(boat_writers_.writerFor(dds::Topic::kCorrection, correction.boat_id), &correction);
   std::lock_guard<std::mutex> lock(mutex_);
   ++counters_.rejected;
@@ -252,7 +270,7 @@ void ShoreServer::relocalize(Job& job, std::size_t worker) {
   correction.fitness_m = result.fitness_m;
   correction.inlier_ratio = result.inlier_ratio;
   for (int a = 0; a < 6; ++a) correction.degenerate_axes[a] = result.degenerate[a];
-  correction.map_version = static_cast<std::uint32_t>(store_.manifest().map_version);
+  correction.map_version = static_cast<std::uint32_t>(store_.manifest()->map_version);
   const double done_s = steadySeconds();
   correction.processing_ms = 1e3 * (done_s - job.arrival_s);
   dds_write(boat_writers_.writerFor(dds::Topic::kCorrection, job.boat_id), &correction);
@@ -310,7 +328,7 @@ void ShoreServer::answerTileRequest(const rivermap_msg_TileRequest& request) {
   }
   const double radius = std::isfinite(request.radius_m) ? std::clamp(request.radius_m, 0.0, 5000.0) : 0.0;
   const Eigen::Vector2d centre(request.center_m[0], request.center_m[1]);
-  const auto files = centre.allFinite() ? planTileTransfer(store_.manifest(), centre, radius, held) : std::vector<TileFileToSend>{};
+  const auto files = centre.allFinite() ? planTileTransfer(*store_.manifest(), centre, radius, held) : std::vector<TileFileToSend>{};
   rivermap_msg_TileChunk message{};
   const std::string boat = dds::fromBounded(request.boat_id);
   dds::copyBounded(message.boat_id, boat);
@@ -363,7 +381,7 @@ void ShoreServer::publishStatus(double now_s) {
   dds::copyBounded(status.server_id, config_.server_id);
   status.stamp = dds::toStamp(utcSeconds());
   status.uptime_s = now_s - started_s_;
-  status.map_version = static_cast<std::uint32_t>(store_.manifest().map_version);
+  status.map_version = static_cast<std::uint32_t>(store_.manifest()->map_version);
   status.tiles_total = static_cast<std::uint32_t>(stats.tiles_in_map);
   status.tiles_loaded = static_cast<std::uint32_t>(stats.tiles_loaded);
   status.tile_memory_bytes = stats.memory_bytes;
@@ -416,6 +434,7 @@ void ShoreServer::run(const std::atomic<bool>& stop, const std::function<void(do
     answering_ = watchActive(now_s);
     takeUploads(now_s);
     takeTileRequests();
+    if (catalog_changed_.exchange(false)) publishCatalog();
     if (now_s >= next_status_s) {
       publishStatus(now_s);
       next_status_s = now_s + config_.status_period_s;

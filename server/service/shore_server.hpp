@@ -54,6 +54,9 @@ struct ShoreServerConfig {
   /// Map updates (docs/service.md): the verified scans vote on what changed since the map was built.
   bool watch_map_changes = false;
   map_update::ChangeMonitorConfig map_changes;
+  /// With watch_map_changes: persistent changes are written into the map folder as its next version, served
+  /// from then on and announced in the catalog (boats fetch the changed tiles).
+  bool apply_map_changes = false;
 };
 
 struct ShoreServerCounters {
@@ -74,7 +77,7 @@ class ShoreServer {
   /// Serves until `stop`; `on_tick(now_s)` runs on this thread after every wait (at least every 0.1 s).
   void run(const std::atomic<bool>& stop, const std::function<void(double)>& on_tick = {});
   ShoreServerCounters counters() const;
-  const map::MapManifest& manifest() const { return store_.manifest(); }
+  std::shared_ptr<const map::MapManifest> manifest() const { return store_.manifest(); }
   map_store::TileStoreStats tileStats() const { return store_.stats(); }
   TilePrefetchStats prefetchStats() const { return prefetcher_.stats(); }
   /// nullptr unless watch_map_changes.
@@ -92,6 +95,8 @@ class ShoreServer {
     rivermap_msg_FleetEntry entry{};
   };
   void publishCatalog();
+  /// The monitor's thread: the map's next version written and taken by the store.
+  map_update::MapUpdateSummary updateMap(const std::vector<map_update::MapChange>& persistent);
   void publishStatus(double now_s);
   void takeUploads(double now_s);
   void takeTileRequests();
@@ -125,6 +130,7 @@ class ShoreServer {
   std::vector<std::unique_ptr<relocalization::RelocalizationMethod>> relocalizers_;  ///< one per worker (not thread-safe)
   LatencyWindow latency_;
   double started_s_ = 0.0;
+  std::atomic<bool> catalog_changed_{false};  ///< a map update since the last catalog
 
   mutable std::mutex mutex_;  // counters_ and boats_
   ShoreServerCounters counters_;

@@ -190,6 +190,53 @@ TileEntry tileFrom(const Fields& f) {
   return t;
 }
 
+MapUpdateRecord updateFrom(const Fields& f) {
+  MapUpdateRecord u;
+  u.map_version = f.integer("map_version", 1, std::numeric_limits<std::int64_t>::max());
+  u.applied_utc = f.text("applied_utc");
+  u.kind = f.text("kind");
+  if (u.kind != "added" && u.kind != "removed") f.fail("kind", "'" + u.kind + "' is neither \"added\" nor \"removed\"");
+  u.voxels = static_cast<std::size_t>(f.integer("voxels", 1, std::numeric_limits<std::int32_t>::max()));
+  u.voxel_m = f.positive("voxel_m");
+  u.points_added = static_cast<std::size_t>(f.integer("points_added", 0, std::numeric_limits<std::int32_t>::max()));
+  u.points_removed = static_cast<std::size_t>(f.integer("points_removed", 0, std::numeric_limits<std::int32_t>::max()));
+  const json& tiles = f.array("tiles");
+  for (std::size_t i = 0; i < tiles.size(); ++i) {
+    const json& t = tiles[i];
+    if (!t.is_array() || t.size() != 2 || !t[0].is_number_integer() || !t[1].is_number_integer())
+      f.fail(indexed("tiles", i), "expected [ix, iy], got " + t.dump());
+    u.tiles.push_back({t[0].get<std::int32_t>(), t[1].get<std::int32_t>()});
+  }
+  u.min_m = f.vector3("min_m");
+  u.max_m = f.vector3("max_m");
+  const auto texts = [&f](const std::string& key) {
+    std::vector<std::string> out;
+    const json& list = f.array(key);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (!list[i].is_string()) f.fail(indexed(key, i), "expected a string, got " + list[i].dump());
+      out.push_back(list[i].get<std::string>());
+    }
+    return out;
+  };
+  u.boats = texts("boats");
+  u.days = texts("days");
+  u.first_seen_utc = f.text("first_seen_utc");
+  u.last_seen_utc = f.text("last_seen_utc");
+  u.votes_changed = static_cast<std::size_t>(f.integer("votes_changed", 0, std::numeric_limits<std::int64_t>::max()));
+  u.votes_same = static_cast<std::size_t>(f.integer("votes_same", 0, std::numeric_limits<std::int64_t>::max()));
+  return u;
+}
+
+json updateJson(const MapUpdateRecord& u) {
+  json tiles = json::array();
+  for (const TileId id : u.tiles) tiles.push_back({id.ix, id.iy});
+  return {{"map_version", u.map_version}, {"applied_utc", u.applied_utc}, {"kind", u.kind}, {"voxels", u.voxels},
+          {"voxel_m", u.voxel_m}, {"points_added", u.points_added}, {"points_removed", u.points_removed},
+          {"tiles", tiles}, {"min_m", vec3(u.min_m)}, {"max_m", vec3(u.max_m)}, {"boats", u.boats}, {"days", u.days},
+          {"first_seen_utc", u.first_seen_utc}, {"last_seen_utc", u.last_seen_utc},
+          {"votes_changed", u.votes_changed}, {"votes_same", u.votes_same}};
+}
+
 }  // namespace
 
 const TileEntry* MapManifest::findTile(TileId id) const {
@@ -229,8 +276,10 @@ void writeMapManifest(const std::filesystem::path& path, const MapManifest& m) {
                       {"sweeps_total", p.sweeps_total}, {"sweeps_used", p.sweeps_used},
                       {"gnss", {{"epochs", p.gnss.epochs}, {"fixed", p.gnss.fixed}, {"float", p.gnss.float_},
                                 {"other", p.gnss.other}, {"none", p.gnss.none}}}});
+  json updates = json::array();
+  for (const auto& u : m.updates) updates.push_back(updateJson(u));
   const BuildSettings& b = m.build;
-  const json root = {
+  json root = {
       {"format", "rivermap-map"},
       {"format_version", m.format_version},
       {"map_version", m.map_version},
@@ -249,6 +298,7 @@ void writeMapManifest(const std::filesystem::path& path, const MapManifest& m) {
                  {"free_probability", b.free_probability}}},
       {"passes", passes},
       {"tiles", tiles}};
+  if (!m.updates.empty()) root["updates"] = std::move(updates);
   io::writeFileAtomically(path, root.dump(2) + "\n");
 }
 
@@ -288,6 +338,15 @@ MapManifest readMapManifest(const std::filesystem::path& path) {
     m.tiles.push_back(std::move(entry));
   }
   std::sort(m.tiles.begin(), m.tiles.end(), [](const TileEntry& a, const TileEntry& b) { return a.id < b.id; });
+  if (f.has("updates")) {
+    const json& updates = f.array("updates");
+    for (std::size_t i = 0; i < updates.size(); ++i) {
+      const Fields u(updates[i], path.string(), indexed("updates", i));
+      m.updates.push_back(updateFrom(u));
+      if (m.updates.back().map_version > m.map_version)
+        u.fail("map_version", std::to_string(m.updates.back().map_version) + " is above the map's " + std::to_string(m.map_version));
+    }
+  }
   return m;
 }
 

@@ -81,6 +81,23 @@ struct TileEntry {
   Eigen::Vector3d bounds_max_m = Eigen::Vector3d::Zero();
 };
 
+/// A change the fleet saw and the shore server applied (server/map_update, docs/service.md "Map updates"):
+/// what it was, where, and who saw it how often.
+struct MapUpdateRecord {
+  long long map_version = 0;  ///< the map version that first held it
+  std::string applied_utc;    ///< ISO 8601
+  std::string kind;           ///< "added" or "removed"
+  std::size_t voxels = 0;     ///< of voxel_m
+  double voxel_m = 0.5;
+  std::size_t points_added = 0, points_removed = 0;  ///< in the tiles' PCDs
+  std::vector<TileId> tiles;  ///< whose files it changed
+  Eigen::Vector3d min_m = Eigen::Vector3d::Zero(), max_m = Eigen::Vector3d::Zero();  ///< its voxels' box, map frame
+  std::vector<std::string> boats;  ///< that saw it
+  std::vector<std::string> days;   ///< UTC dates (YYYY-MM-DD) on which they saw it
+  std::string first_seen_utc, last_seen_utc;
+  std::size_t votes_changed = 0, votes_same = 0;  ///< scan votes of its voxels that saw the change / the map as it was
+};
+
 struct MapManifest {
   int format_version = kMapFormatVersion;
   long long map_version = 1;  ///< +1 on every build that changes a tile (adds, changes or removes one)
@@ -92,6 +109,9 @@ struct MapManifest {
   BuildSettings build;
   std::vector<PassProvenance> passes;
   std::vector<TileEntry> tiles;  ///< sorted by TileId, each id once
+  /// The fleet's changes applied since the passes' build, oldest first ("updates"; absent in maps before
+  /// 2026-12-21 and in a map just built, which starts from its passes again).
+  std::vector<MapUpdateRecord> updates;
 
   const TileEntry* findTile(TileId id) const;  ///< nullptr when the map has no such tile
   std::size_t pointCount() const;

@@ -91,6 +91,22 @@ MapManifest sampleManifest() {
     t.bounds_max_m = Eigen::Vector3d(low.x() + 49.75, low.y() + 30.0, 2.5);
     m.tiles.push_back(t);
   }
+  MapUpdateRecord update;  // a pontoon the fleet saw built
+  update.map_version = 7;
+  update.applied_utc = "2023-09-02T10:00:00.000Z";
+  update.kind = "added";
+  update.voxels = 42;
+  update.points_added = 480;
+  update.tiles = {{2, -3}};
+  update.min_m = {101.0, -149.5, 1.5};
+  update.max_m = {109.0, -147.0, 2.0};
+  update.boats = {"boat-1", "boat-2", "boat-3"};
+  update.days = {"2023-08-30", "2023-08-31"};
+  update.first_seen_utc = "2023-08-30T09:12:00.000Z";
+  update.last_seen_utc = "2023-08-31T17:40:00.000Z";
+  update.votes_changed = 310;
+  update.votes_same = 12;
+  m.updates.push_back(update);
   return m;
 }
 
@@ -131,6 +147,14 @@ TEST_F(mapping_manifest, RoundTripKeepsEveryField) {
   EXPECT_EQ(r.pointCount(), 2468u);
   EXPECT_NE(r.findTile({2, -3}), nullptr);
   EXPECT_EQ(r.findTile({0, 0}), nullptr);
+  ASSERT_EQ(r.updates.size(), 1u);
+  EXPECT_EQ(r.updates[0].kind, "added");
+  EXPECT_EQ(r.updates[0].tiles, (std::vector<TileId>{{2, -3}}));
+  EXPECT_EQ(r.updates[0].boats, m.updates[0].boats);
+  EXPECT_EQ(r.updates[0].days, m.updates[0].days);
+  EXPECT_EQ(r.updates[0].votes_same, 12u);
+  EXPECT_EQ(r.updates[0].max_m, m.updates[0].max_m);
+  EXPECT_EQ(r.updates[0].last_seen_utc, m.updates[0].last_seen_utc);
   // Written again, the file is the same byte for byte (keys sorted, tiles sorted).
   writeMapManifest(path("again.json"), r);
   EXPECT_EQ(io::readFile(path("map.json")), io::readFile(path("again.json")));
@@ -173,6 +197,11 @@ TEST_F(mapping_manifest, MalformedFieldsAreNamed) {
       {[](nlohmann::json& j) { j["tiles"][1]["bounds_max_m"] = {10.0, 20.0, 2.5}; }, "field tiles[1].bounds_min_m: bounds leave the tile"},
       {[](nlohmann::json& j) { j["tiles"][0]["bounds_min_m"] = {1.0, 2.0}; }, "field tiles[0].bounds_min_m: expected [x, y, z]"},
       {[](nlohmann::json& j) { j["tiles"][1] = j["tiles"][0]; }, "field tiles[1].ix: tile tile_2_-3 is listed twice"},
+      {[](nlohmann::json& j) { j["updates"][0]["kind"] = "moved"; }, "field updates[0].kind: 'moved' is neither"},
+      {[](nlohmann::json& j) { j["updates"][0]["map_version"] = 8; }, "field updates[0].map_version: 8 is above the map's 7"},
+      {[](nlohmann::json& j) { j["updates"][0]["tiles"][0] = {2}; }, "field updates[0].tiles[0]: expected [ix, iy]"},
+      {[](nlohmann::json& j) { j["updates"][0]["boats"][1] = 2; }, "field updates[0].boats[1]: expected a string"},
+      {[](nlohmann::json& j) { j["updates"][0].erase("votes_same"); }, "field updates[0].votes_same: missing"},
   };
   for (const auto& c : cases) {
     const std::string error = errorAfter(c.change, file);

@@ -131,6 +131,14 @@ int runInfo(const std::string& map, bool verify) {
                 p.pass.c_str(), p.scenario.c_str(), p.start_utc.c_str(), p.water_level_m, p.water_level_source.c_str(),
                 p.gauge_water_level_m, p.sweeps_used, p.sweeps_total,
                 p.trajectory.c_str(), 100 * p.gnss.fixed, 100 * p.gnss.float_, 100 * p.gnss.none);
+  for (const auto& u : m.updates) {  // the fleet's changes a server applied (docs/service.md, Map updates)
+    std::string tiles, boats;
+    for (const auto& id : u.tiles) tiles += (tiles.empty() ? "" : " ") + rivermap::map::tileStem(id);
+    for (const auto& b : u.boats) boats += (boats.empty() ? "" : ", ") + b;
+    std::printf("update v%lld (%s): %s, %zu voxels, %zu points added, %zu removed, in %s; seen by %s on %zu days (%s .. %s), %zu votes for, %zu against\n",
+                u.map_version, u.applied_utc.c_str(), u.kind.c_str(), u.voxels, u.points_added, u.points_removed, tiles.c_str(),
+                boats.c_str(), u.days.size(), u.first_seen_utc.c_str(), u.last_seen_utc.c_str(), u.votes_changed, u.votes_same);
+  }
   std::size_t searchable = 0;
   for (const auto& t : m.tiles) {
     if (verify) rivermap::map::verifyTile(map, t);

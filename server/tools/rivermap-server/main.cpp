@@ -25,9 +25,9 @@ void onSignal(int) { g_stop.store(true); }
 void printMapChanges(const rivermap::map_update::ChangeMonitor& monitor, const std::filesystem::path& file) {
   const auto m = monitor.stats();
   std::fprintf(stderr, "rivermap-server: map changes: %zu scans offered, %zu voted, %zu not used, %zu dropped (queue full); "
-               "%.1f ms per scan voted; %zu tiles read, %zu voxels tracked; the list: %s\n", m.offered, m.used, m.ignored,
-               m.dropped, m.used + m.ignored ? m.observe_ms / static_cast<double>(m.used + m.ignored) : 0.0, m.tiles_read,
-               m.tracked_voxels, file.string().c_str());
+               "%.1f ms per scan voted; %zu tiles read, %zu voxels tracked; %zu changes applied (map version %lld); the list: %s\n",
+               m.offered, m.used, m.ignored, m.dropped, m.used + m.ignored ? m.observe_ms / static_cast<double>(m.used + m.ignored) : 0.0,
+               m.tiles_read, m.tracked_voxels, m.changes_applied, m.map_version, file.string().c_str());
 }
 
 /// The --map-changes file's folder must exist (the list and its evidence are written there while serving).
@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
   app.add_option("--map-changes-period", config.map_changes.write_period_s, "seconds between rewrites of the --map-changes file")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
+  app.add_flag("--apply-map-changes", config.apply_map_changes,
+               "with --map-changes: write each persistent change into the map folder as its next version (the\n"
+               "changed tiles' PCD, .bt and search files; map.json's version + 1 with the change's boats, days and\n"
+               "votes under \"updates\"), serve it and announce it in the catalog. The folder must be writable");
   app.add_option("--server-id", config.server_id, "name in the server status")->capture_default_str();
   app.add_option("--map-id", config.map_id, "name of the map in the tile catalog")->capture_default_str();
   app.add_flag("-q,--quiet", quiet, "no status lines on stderr");
@@ -107,13 +111,15 @@ int main(int argc, char** argv) {
     if (!region.empty()) config.region = rivermap::service::parseServiceRegion(region);
     config.watch_map_changes = !config.map_changes.changes_file.empty();
     if (config.watch_map_changes) checkChangesFolder(config.map_changes.changes_file);
+    if (config.apply_map_changes && !config.watch_map_changes)
+      throw rivermap::InputError("--apply-map-changes needs --map-changes FILE (the evidence it applies)");
     rivermap::service::ShoreServer server(config);
     std::size_t stored = 0;
-    for (const auto& tile : server.manifest().tiles) stored += tile.search.empty() ? 0 : 1;
+    for (const auto& tile : server.manifest()->tiles) stored += tile.search.empty() ? 0 : 1;
     if (!quiet)
       std::fprintf(stderr, "rivermap-server: map %s (version %lld, %zu tiles, %zu with stored search structures%s), %zu workers, domain %d%s: serving\n",
-                   config.map_folder.string().c_str(), server.manifest().map_version, server.manifest().tiles.size(), stored,
-                   stored < server.manifest().tiles.size() ? ": the others are built on first use; `rivermap-map index` stores them" : "",
+                   config.map_folder.string().c_str(), server.manifest()->map_version, server.manifest()->tiles.size(), stored,
+                   stored < server.manifest()->tiles.size() ? ": the others are built on first use; `rivermap-map index` stores them" : "",
                    config.workers, static_cast<int>(config.domain_id), config.security_folder.empty() ? "" : ", DDS Security");
     if (!quiet && !config.standby_for.empty())
       std::fprintf(stderr, "rivermap-server: standing by for '%s' (taking over %.1f s after its last status)\n",

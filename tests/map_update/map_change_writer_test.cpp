@@ -24,6 +24,7 @@ namespace rivermap::map_update {
 namespace {
 
 using namespace test;  // the box river
+using rivermap::test::filesOf;
 
 constexpr double kTileSize_m = 50.0;
 constexpr double kVoxel_m = 0.5;
@@ -68,13 +69,6 @@ mapping::BuiltMap builtRiver() {
     built.tiles.push_back(std::move(tile));
   }
   return built;
-}
-
-std::map<std::string, std::string> filesOf(const std::filesystem::path& folder) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder))
-    if (entry.is_regular_file()) files[std::filesystem::relative(entry.path(), folder).string()] = io::readFile(entry.path());
-  return files;
 }
 
 std::size_t pointsIn(const std::vector<Eigen::Vector3f>& points, const Box& box, double grow_m = 0.0) {

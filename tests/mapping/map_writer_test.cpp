@@ -11,6 +11,7 @@ namespace rivermap::mapping {
 namespace {
 
 using test::errorOf;
+using test::filesOf;
 
 /// A built map of `tiles` (a few points each, inside their square) in a local ENU frame.
 BuiltMap builtMap(const std::vector<map::TileId>& tiles, float shift_m = 0.0f) {
@@ -35,13 +36,6 @@ BuiltMap builtMap(const std::vector<map::TileId>& tiles, float shift_m = 0.0f) {
     built.tiles.push_back(tile);
   }
   return built;
-}
-
-std::map<std::string, std::string> filesOf(const std::filesystem::path& folder) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder))
-    if (entry.is_regular_file()) files[std::filesystem::relative(entry.path(), folder).string()] = io::readFile(entry.path());
-  return files;
 }
 
 class mapping_writer : public test::TempDirTest {};

@@ -28,18 +28,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::errorOf;
+using test::filesOf;
 
 const fs::path kSurvey = RIVERMAP_MAPPING_TINY_SURVEY;      // tests/odometry's regression pass
 const fs::path kAdjusted = RIVERMAP_MAPPING_TINY_ADJUSTED;  // and its least-squares trajectory
 const fs::path kNavigation = RIVERMAP_MAPPING_TINY_NAVIGATION;
 const fs::path kMaps = RIVERMAP_MAPPING_MAPS;
-
-std::map<std::string, std::string> filesOf(const fs::path& folder) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(folder))
-    if (entry.is_regular_file()) files[fs::relative(entry.path(), folder).string()] = io::readFile(entry.path());
-  return files;
-}
 
 /// Every point of the map, with its tile.
 std::vector<TilePoints> pointsOf(const fs::path& map_folder) {

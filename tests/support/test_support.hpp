@@ -1,5 +1,6 @@
 #pragma once
-// What many test files need: a fresh directory per test, and the message of the InputError an action throws.
+// What many test files need: a fresh directory per test, the message of the InputError an action throws, and
+// a folder's files (to show that a write left it as it was).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -7,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
+#include <map>
 #include <string>
 
 #include "shared/core/input_error.hpp"
@@ -27,6 +30,17 @@ inline std::string errorOf(const std::function<void()>& action) {
     return std::string("(not an InputError) ") + error.what();
   }
   return "(no InputError)";
+}
+
+/// Every regular file under `folder` (relative path) with its bytes.
+inline std::map<std::string, std::string> filesOf(const std::filesystem::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
+    if (!entry.is_regular_file()) continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    files[std::filesystem::relative(entry.path(), folder).string()] = {std::istreambuf_iterator<char>(in), {}};
+  }
+  return files;
 }
 
 /// A fresh directory per test, removed afterwards; named after the test so that parallel ctest runs do not clash.

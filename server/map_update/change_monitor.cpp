@@ -98,7 +98,7 @@ void ChangeMonitor::run() {
     const bool done = stop_ && queue_.empty();
     if (done || steadySeconds() - last_write_s >= config_.write_period_s) {
       lock.unlock();
-      applyPersistent();
+      applyPersistent(done);
       writeList();
       last_write_s = steadySeconds();
       lock.lock();
@@ -156,17 +156,21 @@ void ChangeMonitor::loadTilesAround(const Eigen::Vector3d& sensor_m) {
     }
 }
 
-// The persistent changes as the map's next version; their evidence is spent (the map now holds them). A
+// The persistent changes as the map's next version, once their voxels have stopped turning persistent for
+// apply_after_quiet_s (or at stop); the evidence of those written is spent (the map now holds them). A
 // failed write is logged and tried again at the next period, the evidence kept.
-void ChangeMonitor::applyPersistent() {
+void ChangeMonitor::applyPersistent(bool stopping) {
   if (!update_map_) return;
   std::vector<MapChange> persistent;
+  std::size_t voxels = 0;
   {
     std::lock_guard<std::mutex> lock(evidence_mutex_);
     for (auto& change : evidence_.changes())
-      if (change.persistent) persistent.push_back(std::move(change));
+      if (change.persistent) voxels += change.voxels.size(), persistent.push_back(std::move(change));
   }
-  if (persistent.empty()) return;
+  const double now_s = steadySeconds();
+  if (voxels != persistent_voxels_) persistent_voxels_ = voxels, persistent_since_s_ = now_s;
+  if (persistent.empty() || (!stopping && now_s - persistent_since_s_ < config_.apply_after_quiet_s)) return;
   MapUpdateSummary summary;
   try {
     summary = update_map_(persistent);
@@ -174,11 +178,11 @@ void ChangeMonitor::applyPersistent() {
     std::fprintf(stderr, "map changes: %zu persistent changes not applied: %s\n", persistent.size(), error.what());
     return;
   }
+  if (!summary.changed) return;
   {
     std::lock_guard<std::mutex> lock(evidence_mutex_);
-    for (const auto& change : persistent) evidence_.applied(change);  // also those that touched no tile: spent
+    for (const std::size_t i : summary.applied_changes) evidence_.applied(persistent[i]);  // in the map now: spent
   }
-  if (!summary.changed) return;
   map_version_ = summary.map_version;
   if (config_.judge_additions_by_free_space) {  // the edited tiles' trees now hold what the fleet saw
     std::vector<map::TileId> edited = summary.tiles_changed;

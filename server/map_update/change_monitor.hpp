@@ -30,6 +30,10 @@ struct ChangeMonitorConfig {
   double write_period_s = 10.0;
   /// Additions only where the map's survey saw free space (the tiles' .bt trees, map_free_space).
   bool judge_additions_by_free_space = true;
+  /// With a MapUpdater: the persistent changes are applied once no voxel has turned persistent for this
+  /// long (and at stop), so that a change whose voxels turn persistent one scan after another goes into one
+  /// map version, not one per period.
+  double apply_after_quiet_s = 60.0;
 };
 
 struct ChangeMonitorStats {
@@ -87,7 +91,7 @@ class ChangeMonitor {
   void observe(const Scan& scan);
   void loadTilesAround(const Eigen::Vector3d& sensor_m);
   void writeList();
-  void applyPersistent();
+  void applyPersistent(bool stopping);
   void resume();
 
   ChangeMonitorConfig config_;
@@ -95,6 +99,8 @@ class ChangeMonitor {
   long long map_version_;
   TileFilesLoader load_tile_;
   MapUpdater update_map_;
+  std::size_t persistent_voxels_ = 0;  ///< at the last look (the thread's alone)
+  double persistent_since_s_ = 0.0;    ///< steady time that count was first seen
   MapFreeSpace free_space_;  // the thread's alone
   mutable std::mutex evidence_mutex_;  // evidence_ (never held with mutex_)
   ChangeEvidence evidence_;

@@ -58,7 +58,8 @@ class MapEditor {
                                          }),
                           tile.points_m.end());
       record.points_removed += before - tile.points_m.size();
-      for (const VoxelKey key : keys) markVoxelFree(id, tile, unpackVoxel(key));
+      const octomap::KeySet kept_cells = cellsOf(id, tile);
+      for (const VoxelKey key : keys) markVoxelFree(id, tile, unpackVoxel(key), kept_cells);
       record.tiles.push_back(id);
     }
   }
@@ -70,9 +71,7 @@ class MapEditor {
       const map::TileId id = map::tileOf(p.x(), p.y(), manifest_.tile_size_m);
       TileEdit& tile = edit(id);
       tile.points_m.push_back(p);
-      const Eigen::Vector2d low = map::tileLowerLeft_m(id, manifest_.tile_size_m);
-      tile.tree->setNodeValue(octomap::point3d(static_cast<float>(p.x() - low.x()), static_cast<float>(p.y() - low.y()), p.z()),
-                              tile.tree->getClampingThresMaxLog());
+      tile.tree->setNodeValue(cellPoint(id, p), tile.tree->getClampingThresMaxLog());
       touched.insert(id);
       ++record.points_added;
     }
@@ -82,6 +81,18 @@ class MapEditor {
   std::map<map::TileId, TileEdit>& edits() { return edits_; }
 
  private:
+  /// The tree cell of a point (tile frame, in float as the builder's trees are written).
+  octomap::point3d cellPoint(map::TileId id, const Eigen::Vector3f& p) const {
+    const Eigen::Vector2d low = map::tileLowerLeft_m(id, manifest_.tile_size_m);
+    return {static_cast<float>(p.x() - low.x()), static_cast<float>(p.y() - low.y()), p.z()};
+  }
+  octomap::KeySet cellsOf(map::TileId id, const TileEdit& tile) const {
+    octomap::KeySet cells;
+    octomap::OcTreeKey key;
+    for (const auto& p : tile.points_m)
+      if (tile.tree->coordToKeyChecked(cellPoint(id, p), key)) cells.insert(key);
+    return cells;
+  }
   TileEdit& edit(map::TileId id) {
     auto found = edits_.find(id);
     if (found != edits_.end()) return found->second;
@@ -98,8 +109,10 @@ class MapEditor {
     return edits_.emplace(id, std::move(tile)).first->second;
   }
 
-  /// Every tree cell meeting the voxel becomes free (clamped): the fleet saw through it.
-  void markVoxelFree(map::TileId id, TileEdit& tile, const Eigen::Vector3i& voxel) {
+  /// Every tree cell meeting the voxel becomes free (clamped), the fleet saw through it; but not a cell that
+  /// holds one of the tile's remaining points (the cells, 0.2 m by default, do not divide the voxel: one across
+  /// its face may hold a neighbour's surface).
+  void markVoxelFree(map::TileId id, TileEdit& tile, const Eigen::Vector3i& voxel, const octomap::KeySet& kept_cells) {
     const Eigen::Vector2d low = map::tileLowerLeft_m(id, manifest_.tile_size_m);
     const Eigen::Vector3d min_m = voxel.cast<double>() * voxel_m_ - Eigen::Vector3d(low.x(), low.y(), 0.0);
     const double inside_m = voxel_m_ - 1e-6;
@@ -109,10 +122,11 @@ class MapEditor {
       return;
     for (unsigned x = first[0]; x <= last[0]; ++x)
       for (unsigned y = first[1]; y <= last[1]; ++y)
-        for (unsigned z = first[2]; z <= last[2]; ++z)
-          tile.tree->setNodeValue(octomap::OcTreeKey(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
-                                                     static_cast<octomap::key_type>(z)),
-                                  tile.tree->getClampingThresMinLog());
+        for (unsigned z = first[2]; z <= last[2]; ++z) {
+          const octomap::OcTreeKey key(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                                       static_cast<octomap::key_type>(z));
+          if (!kept_cells.count(key)) tile.tree->setNodeValue(key, tile.tree->getClampingThresMinLog());
+        }
   }
 
   fs::path folder_;
@@ -173,7 +187,8 @@ void carryOver(const fs::path& folder, const fs::path& staging, const std::set<s
 
 MapUpdateSummary writeMapUpdate(const fs::path& map_folder, const std::vector<MapChange>& changes, double voxel_m,
                                 const map_store::MapTileConfig& search) {
-  const fs::path folder = fs::absolute(map_folder).lexically_normal();
+  const fs::path normal = fs::absolute(map_folder).lexically_normal();
+  const fs::path folder = normal.has_filename() ? normal : normal.parent_path();  // "map/" -> "map": staged beside it
   map::MapManifest manifest = map::readMapFolder(folder);
   MapUpdateSummary summary;
   summary.map_version = manifest.map_version;
@@ -187,7 +202,9 @@ MapUpdateSummary writeMapUpdate(const fs::path& map_folder, const std::vector<Ma
     map::MapUpdateRecord record = recordOf(change, voxel_m, next_version, applied_utc);
     if (change.kind == ChangeKind::kRemoved) editor.remove(change, record);
     else editor.add(change, record);
-    if (!record.tiles.empty()) records.push_back(std::move(record));
+    if (record.tiles.empty()) continue;  // it touched no tile: not spent, tried again
+    records.push_back(std::move(record));
+    summary.applied_changes.push_back(static_cast<std::size_t>(&change - changes.data()));
   }
   if (records.empty()) return summary;
 

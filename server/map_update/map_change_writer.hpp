@@ -23,6 +23,7 @@ struct MapUpdateSummary {
   std::vector<map::TileId> tiles_changed, tiles_added;
   std::size_t points_added = 0, points_removed = 0;
   std::vector<map::MapUpdateRecord> records;  ///< as written into map.json
+  std::vector<std::size_t> applied_changes;   ///< indices of the given changes the records are of (the others touched no tile)
 };
 
 /// `changes`: persistent ones (a pending one is refused: std::invalid_argument); voxels of `voxel_m`. The

@@ -103,10 +103,14 @@ ShoreServerCounters ShoreServer::counters() const {
 map_update::MapUpdateSummary ShoreServer::updateMap(const std::vector<map_update::MapChange>& persistent) {
   map_update::MapUpdateSummary summary =
       map_update::writeMapUpdate(config_.map_folder, persistent, config_.map_changes.evidence.voxel_m, config_.tiles.tile);
-  if (summary.changed) {
+  if (!summary.changed) return summary;
+  try {  // the folder holds the new version now: whatever the reload does, the changes are written (spent)
     const std::size_t dropped = store_.reload();
     std::fprintf(stderr, "rivermap-server: serving map version %lld (%zu loaded tiles to read again)\n", summary.map_version, dropped);
     catalog_changed_ = true;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "rivermap-server: map version %lld written but not served (restart the server): %s\n",
+                 summary.map_version, error.what());
   }
   return summary;
 }
@@ -122,8 +126,9 @@ void ShoreServer::publishCatalog() {
     tile.tile.iy = entry.id.iy;
     tile.tile.version = static_cast<std::uint32_t>(entry.version);
     tile.point_count = static_cast<std::uint32_t>(entry.points);
-    tile.pcd_bytes = static_cast<std::uint32_t>(std::filesystem::file_size(config_.map_folder / entry.pcd));
-    tile.bt_bytes = static_cast<std::uint32_t>(std::filesystem::file_size(config_.map_folder / entry.bt));
+    std::error_code gone;  // a file a later map update replaced meanwhile: 0 bytes, not the DDS thread's end
+    tile.pcd_bytes = static_cast<std::uint32_t>(std::filesystem::file_size(config_.map_folder / entry.pcd, gone));
+    tile.bt_bytes = static_cast<std::uint32_t>(std::filesystem::file_size(config_.map_folder / entry.bt, gone));
     dds::copyBounded(tile.pcd_sha256, entry.pcd_sha256);
     dds::copyBounded(tile.bt_sha256, entry.bt_sha256);
   }

@@ -36,7 +36,8 @@ void StagingFolder::replace(const fs::path& target) {
   const fs::path aside = target.string() + ".old-" + std::to_string(::getpid());
   fs::rename(target, aside);
   fs::rename(path_, target);
-  fs::rename(aside, path_);
+  std::error_code ignored;  // the new content is in place: the old one goes, whatever happens to it
+  fs::remove_all(aside, ignored);
 }
 
 void linkOrCopyFile(const fs::path& from, const fs::path& to) {

@@ -17,7 +17,7 @@ class StagingFolder {
   const std::filesystem::path& path() const { return path_; }
 
   /// Puts the staged content in `target`'s place (renamed there when `target` does not exist yet); the old
-  /// content is in path() afterwards and goes with this object.
+  /// content is in path() afterwards and goes with this object. Throws only before the new content is in place.
   void replace(const std::filesystem::path& target);
 
  private:

@@ -203,8 +203,12 @@ MapUpdateRecord updateFrom(const Fields& f) {
   const json& tiles = f.array("tiles");
   for (std::size_t i = 0; i < tiles.size(); ++i) {
     const json& t = tiles[i];
-    if (!t.is_array() || t.size() != 2 || !t[0].is_number_integer() || !t[1].is_number_integer())
-      f.fail(indexed("tiles", i), "expected [ix, iy], got " + t.dump());
+    const auto index = [&t](std::size_t k) {
+      return t[k].is_number_integer() && t[k].get<long long>() >= std::numeric_limits<std::int32_t>::min() &&
+             t[k].get<long long>() <= std::numeric_limits<std::int32_t>::max() && !(t[k].is_number_unsigned() && t[k].get<unsigned long long>() > 0x7fffffffull);
+    };
+    if (!t.is_array() || t.size() != 2 || !index(0) || !index(1))
+      f.fail(indexed("tiles", i), "expected [ix, iy] (32-bit integers), got " + t.dump());
     u.tiles.push_back({t[0].get<std::int32_t>(), t[1].get<std::int32_t>()});
   }
   u.min_m = f.vector3("min_m");

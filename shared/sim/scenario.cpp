@@ -233,7 +233,7 @@ PassConfig parsePass(const json& j, const std::string& where, PassConfig p) {
                             "start_speed_kn", "rest_s", "acceleration_mps2", "braking_mps2", "crab_deg",
                             "wave_roll_deg", "wave_pitch_deg", "wave_period_s", "water_wave_height_m",
                             "water_returns", "vessels", "lateral_wander_fraction",
-                            "moored_boats_moved_fraction", "moored_boats_removed_fraction"});
+                            "moored_boats_moved_fraction", "moored_boats_removed_fraction", "scene_as"});
   f.get("name", p.name);
   f.get("start_utc", p.start_utc);
   f.get("direction", p.direction);
@@ -257,6 +257,7 @@ PassConfig parsePass(const json& j, const std::string& where, PassConfig p) {
   f.get("lateral_wander_fraction", p.lateral_wander_fraction);
   f.get("moored_boats_moved_fraction", p.moored_boats_moved_fraction);
   f.get("moored_boats_removed_fraction", p.moored_boats_removed_fraction);
+  f.get("scene_as", p.scene_as);
   if (p.name.empty()) throw InputError(f.at("name") + ": required");
   if (p.route.empty()) throw InputError(f.at("route") + ": at least one leg is required");
   requirePositive(p.speed_kn[0], f.at("speed_kn"));
@@ -418,6 +419,11 @@ ScenarioConfig parseScenarioJson(const std::string& text, const std::string& whe
   std::vector<std::string> names;
   for (const auto& p : s.passes) names.push_back(p.name);
   requireUnique(names, "passes");
+  for (size_t i = 0; i < s.passes.size(); ++i) {
+    const std::string& as = s.passes[i].scene_as;
+    if (!as.empty() && std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), as) == names.begin() + static_cast<std::ptrdiff_t>(i))
+      throw InputError(where + ": passes[" + std::to_string(i) + "].scene_as: '" + as + "' is not an earlier pass");
+  }
   names.clear();
   for (const auto& l : s.lidars) names.push_back(l.name);
   requireUnique(names, "lidars");

@@ -108,6 +108,9 @@ struct PassConfig {
   double lateral_wander_fraction = 0.12;  ///< of the river width, amplitude of the side-to-side drift
   double moored_boats_moved_fraction = 0.0;
   double moored_boats_removed_fraction = 0.0;
+  /// An earlier pass whose scene this one sees: its moored boats and people where that pass has them (the
+  /// next day, nothing moved), drawing nothing of its own, so the world is as without this pass. Empty: own.
+  std::string scene_as;
 };
 
 struct Extrinsics {

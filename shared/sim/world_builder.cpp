@@ -207,6 +207,11 @@ class Builder {
     // Which passes see the boat where: moved boats get a second copy along the bank.
     PassMask here = 1u, moved = 0u;
     for (int p = 1; p < pass_count_; ++p) {
+      if (const int as = sceneOf(p); as >= 0) {  // that pass's scene: no draw of its own
+        here |= (here >> as & 1u) << p;
+        moved |= (moved >> as & 1u) << p;
+        continue;
+      }
       const double draw = uniform(0.0, 1.0);
       const auto& pass = passes_[static_cast<size_t>(p)];
       if (draw < pass.moored_boats_removed_fraction) continue;
@@ -301,7 +306,10 @@ class Builder {
     const BankFrame b = bankAt(reach, side, s);
     const double top = wallTop_m(reach, side, s);
     PassMask passes = 0u;
-    for (int p = 0; p < pass_count_; ++p) passes |= draw(0.0, 1.0) < 0.5 ? (1u << p) : 0u;
+    for (int p = 0; p < pass_count_; ++p) {
+      const int as = sceneOf(p);
+      passes |= (as >= 0 ? (passes >> as & 1u) : draw(0.0, 1.0) < 0.5 ? 1u : 0u) << p;
+    }
     if (passes == 0u) return;
     // One draw per statement: the order of a call's arguments is up to the compiler.
     const double back = draw(0.5, 3.0);
@@ -349,6 +357,14 @@ class Builder {
       // The pier cap under the deck belongs to the deck: it takes the sky away like the deck does.
       addBox(center, underside - 1.4, underside, 0.9, half_width - 1.0, yaw, SurfaceClass::kExpresswayDeck, 0.35f);
     }
+  }
+
+  /// The index of the earlier pass whose scene pass p sees (PassConfig::scene_as), or -1: its own.
+  int sceneOf(int p) const {
+    const std::string& as = passes_[static_cast<size_t>(p)].scene_as;
+    for (int q = 0; q < p && !as.empty(); ++q)
+      if (passes_[static_cast<size_t>(q)].name == as) return q;
+    return -1;
   }
 
   const WorldConfig& config_;

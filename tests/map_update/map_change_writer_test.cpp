@@ -8,6 +8,7 @@
 #include <array>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
 #include <sstream>
 
 #include "server/map_store/tile_store.hpp"
@@ -134,8 +135,9 @@ TEST_F(map_update_MapChangeWriter, ThreeBoatsOnTwoDaysBecomeTheNextTileVersionsW
   const auto boat_tile_before = map::readTilePoints(folder_, *before.findTile({0, 0}));
   const auto pontoon_tile_before = map::readTilePoints(folder_, *before.findTile({-1, -1}));
 
-  const MapUpdateSummary summary = writeMapUpdate(folder_, changes, kVoxel_m);
+  const MapUpdateSummary summary = writeMapUpdate(folder_.string() + "/", changes, kVoxel_m);  // staged beside "map/"
   EXPECT_TRUE(summary.changed);
+  EXPECT_EQ(summary.applied_changes, (std::vector<std::size_t>{0, 1, 2}));
   EXPECT_EQ(summary.map_version, 2);
   const map::MapManifest after = map::readMapFolder(folder_);
   EXPECT_EQ(after.map_version, 2);
@@ -231,8 +233,37 @@ TEST_F(map_update_MapChangeWriter, UnchangedTilesStayLoadedAcrossTheStoresReload
   EXPECT_EQ(store.stats().failures, 0u);
 }
 
-// The monitor applies at each period and at stop; a long period here, so that the changes are applied whole
-// at stop (with a short one they are applied as their voxels turn persistent, over two versions or more).
+// The monitor applies once the persistent voxels have been quiet for apply_after_quiet_s, and at stop.
+TEST_F(map_update_MapChangeWriter, TheMonitorAppliesOnceNoVoxelTurnsPersistentAnyMore) {
+  ChangeMonitorConfig config;
+  config.judge_additions_by_free_space = false;
+  config.queue_capacity = 1000;
+  config.write_period_s = 0.1;
+  config.apply_after_quiet_s = 0.5;
+  ChangeMonitor monitor(
+      config, kTileSize_m, 1,
+      [this](map::TileId id) {
+        const auto current = map::readMapFolder(folder_);
+        const map::TileEntry* entry = current.findTile(id);
+        return entry ? MapTileFiles{map::readTilePoints(folder_, *entry), folder_ / entry->bt} : MapTileFiles{};
+      },
+      [this](const std::vector<MapChange>& changes) { return writeMapUpdate(folder_, changes, kVoxel_m); });
+  for (int day = 0; day < 2; ++day)
+    for (const char* boat : {"boat-1", "boat-2", "boat-3"})
+      for (int i = 0; i <= 20; ++i) {
+        const Eigen::Isometry3d T = poseAt(-40.0 + 4.0 * i, 0.1);
+        std::vector<Eigen::Vector3d> points;
+        for (const auto& p : scanOf(kChanged, T)) points.push_back(p.cast<double>());
+        ASSERT_TRUE(monitor.offer(boat, kFirstDay_s + day * kDay_s + 10.0 * i, T, points));
+      }
+  monitor.drain();
+  for (int i = 0; i < 100 && monitor.stats().map_version == 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(monitor.stats().map_version, 2) << "one version: with no quiet time (0 s) they went in over two or more";
+  EXPECT_EQ(monitor.stats().changes_applied, 3u);
+  EXPECT_EQ(map::readMapFolder(folder_).updates.size(), 3u);
+}
+
+// A long period here: the changes are applied whole at stop.
 TEST_F(map_update_MapChangeWriter, TheMonitorAppliesPersistentChangesAndThenSeesTheRiverUnchanged) {
   ChangeMonitorConfig config;
   config.judge_additions_by_free_space = false;  // the test's trees hold the points only, no free space

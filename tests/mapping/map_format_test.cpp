@@ -200,6 +200,7 @@ TEST_F(mapping_manifest, MalformedFieldsAreNamed) {
       {[](nlohmann::json& j) { j["updates"][0]["kind"] = "moved"; }, "field updates[0].kind: 'moved' is neither"},
       {[](nlohmann::json& j) { j["updates"][0]["map_version"] = 8; }, "field updates[0].map_version: 8 is above the map's 7"},
       {[](nlohmann::json& j) { j["updates"][0]["tiles"][0] = {2}; }, "field updates[0].tiles[0]: expected [ix, iy]"},
+      {[](nlohmann::json& j) { j["updates"][0]["tiles"][0] = {4294967297LL, 1}; }, "field updates[0].tiles[0]: expected [ix, iy]"},
       {[](nlohmann::json& j) { j["updates"][0]["boats"][1] = 2; }, "field updates[0].boats[1]: expected a string"},
       {[](nlohmann::json& j) { j["updates"][0].erase("votes_same"); }, "field updates[0].votes_same: missing"},
   };

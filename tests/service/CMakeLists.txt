@@ -71,3 +71,46 @@ rivermap_target_defaults(test_service_map_changes)
 target_link_libraries(test_service_map_changes PRIVATE rivermap::sim rivermap::io nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(test_service_map_changes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED service_fleet_chain
   ENVIRONMENT "RIVERMAP_BUILD_DIR=${PROJECT_BINARY_DIR}")
+
+# The map kept current by the fleet (docs/service.md, Map updates): tiny's navigation pass sailed by three
+# boats on 2023-08-30, and again on 2023-08-31 (tiny_two_days.json: the same world, the next day's pass
+# seeing the navigation pass's scene), on the server's own copy of the product map with --apply-map-changes.
+# Day 1 changes nothing (one day); day 2 makes the moored boats that came or went persistent, written at the
+# server's stop as map version 2; day 3 sails on that version.
+set(_update "${_service}/map_update")
+set(_day1_boats --boat "boat-1=${_tiny}/navigation" --boat "boat-2=${_tiny}/navigation@300" --boat "boat-3=${_tiny}/navigation@150")
+set(_day2 "${_update}/passes/navigation-day2")
+set(_day2_boats --boat "boat-1=${_day2}" --boat "boat-2=${_day2}@300" --boat "boat-3=${_day2}@150")
+set(_update_fleet --every 50 --map "${_update}/map" --map-changes "${_update}/map_changes.json")
+add_test(NAME service_map_update_next_day_pass
+  COMMAND rivermap-sim --scenario "${CMAKE_CURRENT_SOURCE_DIR}/tiny_two_days.json" --pass navigation-day2 -o "${_update}/passes")
+set_tests_properties(service_map_update_next_day_pass PROPERTIES FIXTURES_SETUP service_map_update_pass TIMEOUT 300)
+add_test(NAME service_map_update_copy
+  COMMAND ${CMAKE_COMMAND} -DFROM=${_service}/tiny_map -DTO=${_update}/map -P "${CMAKE_CURRENT_SOURCE_DIR}/fresh_copy.cmake")
+set_tests_properties(service_map_update_copy PROPERTIES FIXTURES_REQUIRED service_tiny_map FIXTURES_SETUP service_map_update_copy)
+add_test(NAME service_map_update_day1
+  COMMAND rivermap-fleet ${_update_fleet} --apply-map-changes --out "${_update}/day1" ${_day1_boats})
+set_tests_properties(service_map_update_day1 PROPERTIES FIXTURES_REQUIRED service_map_update_copy
+  FIXTURES_SETUP service_map_update_day1 TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME service_map_update_day2
+  COMMAND rivermap-fleet ${_update_fleet} --keep-map-changes --apply-map-changes --out "${_update}/day2" ${_day2_boats})
+set_tests_properties(service_map_update_day2 PROPERTIES FIXTURES_REQUIRED "service_map_update_day1;service_map_update_pass"
+  FIXTURES_SETUP service_map_update_day2 TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME service_map_update_day3
+  COMMAND rivermap-fleet ${_update_fleet} --keep-map-changes --out "${_update}/day3" ${_day2_boats})
+set_tests_properties(service_map_update_day3 PROPERTIES FIXTURES_REQUIRED service_map_update_day2
+  FIXTURES_SETUP service_map_update_day3 TIMEOUT 600 RUN_SERIAL TRUE)
+add_executable(test_service_map_update fleet_map_update_test.cpp)
+rivermap_target_defaults(test_service_map_update)
+target_link_libraries(test_service_map_update PRIVATE rivermap::sim rivermap::map rivermap::io nlohmann_json::nlohmann_json GTest::gtest_main)
+gtest_discover_tests(test_service_map_update DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED service_map_update_day3
+  ENVIRONMENT "RIVERMAP_BUILD_DIR=${PROJECT_BINARY_DIR}")
+# The boats corrected against version 1 (day 2) and version 2 (day 3): gated as the product-chain fleet.
+foreach(day day2 day3)
+  foreach(boat boat-1 boat-2 boat-3)
+    add_test(NAME service_map_update_${day}_${boat}_ate
+      COMMAND ${CMAKE_COMMAND} -DREPORT=${_update}/${day}/${boat}.eval.json
+              "-DCHECKS=all:horizontal:0.05;long_cover:horizontal:0.05" -P "${PROJECT_SOURCE_DIR}/tests/odometry/check_ate.cmake")
+    set_tests_properties(service_map_update_${day}_${boat}_ate PROPERTIES FIXTURES_REQUIRED service_map_update_day3)
+  endforeach()
+endforeach()

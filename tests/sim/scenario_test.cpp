@@ -51,6 +51,13 @@ TEST(sim_scenario, NamedScenariosLoad) {
   EXPECT_NO_THROW(parseScenarioJson(scenarioWith(""), "t.json"));
 }
 
+TEST(sim_scenario, SceneAsMustNameAnEarlierPass) {
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("scene_as": "navigation", )"), "t.json"); }),
+                  "passes[0].scene_as: 'navigation' is not an earlier pass");
+  EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("scene_as": "survey", )"), "t.json"); }),
+                  "passes[0].scene_as: 'survey' is not an earlier pass");
+}
+
 TEST(sim_scenario, UnknownFieldIsNamed) {
   EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith(R"("sped_kn": [4, 5], )"), "t.json"); }), "sped_kn");
   EXPECT_CONTAINS(errorOf([] { parseScenarioJson(scenarioWith("", R"("colour": 1, )"), "t.json"); }), "colour");

@@ -211,6 +211,31 @@ TEST(sim_world, MooredBoatsDifferBetweenPasses) {
   }
 }
 
+TEST(sim_world, APassWithAnotherPassesSceneSeesItAndLeavesTheWorldAsItWas) {
+  // The next day, nothing moved: a third pass seeing the navigation pass's scene (scene_as).
+  for (const char* name : {"tiny", "demo"}) {
+    const Built& base = built(name);
+    ScenarioConfig next_day = base.scenario;
+    PassConfig day2 = next_day.passes[1];
+    day2.name = "navigation-day2";
+    day2.scene_as = "navigation";
+    day2.moored_boats_moved_fraction = day2.moored_boats_removed_fraction = 0.9;  // ignored: the scene is navigation's
+    next_day.passes.push_back(day2);
+    const World world = buildWorld(next_day);
+    ASSERT_EQ(world.boxes.size(), base.world.boxes.size()) << name;
+    std::size_t transient = 0;
+    for (std::size_t i = 0; i < world.boxes.size(); ++i) {
+      const Box& a = base.world.boxes[i];
+      const Box& b = world.boxes[i];
+      ASSERT_TRUE(a.center_m == b.center_m && a.half_extents_m == b.half_extents_m && a.yaw_rad == b.yaw_rad) << name << " box " << i;
+      EXPECT_EQ(a.passes & 3u, b.passes & 3u) << name << " box " << i;
+      EXPECT_EQ(b.passes >> 2 & 1u, b.passes >> 1 & 1u) << name << " box " << i << ": as in the navigation pass";
+      transient += a.passes != kAllPasses;
+    }
+    EXPECT_GE(transient, 8u) << name << ": moored boats that come and go (tiny: 10 boxes)";
+  }
+}
+
 TEST(sim_world, MooredBoatsMoveAndGoAwayAtTheConfiguredRates) {
   // Over many seeds of the demo world (moved 0.3, removed 0.2 in the navigation pass), boats counted by hull.
   ScenarioConfig scenario = loadScenario("demo");

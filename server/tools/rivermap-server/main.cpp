@@ -94,7 +94,13 @@ int main(int argc, char** argv) {
   app.add_flag("--apply-map-changes", config.apply_map_changes,
                "with --map-changes: write each persistent change into the map folder as its next version (the\n"
                "changed tiles' PCD, .bt and search files; map.json's version + 1 with the change's boats, days and\n"
-               "votes under \"updates\"), serve it and announce it in the catalog. The folder must be writable");
+               "votes under \"updates\"), serve it and announce it in the catalog. The new version is staged beside the map\n"
+               "folder: its parent folder must be writable");
+  app.add_option("--map-changes-quiet", config.map_changes.apply_after_quiet_s,
+                 "--apply-map-changes: apply once no voxel has turned persistent for this many seconds (and at stop), so\n"
+                 "that a change goes into one map version")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--server-id", config.server_id, "name in the server status")->capture_default_str();
   app.add_option("--map-id", config.map_id, "name of the map in the tile catalog")->capture_default_str();
   app.add_flag("-q,--quiet", quiet, "no status lines on stderr");
@@ -114,12 +120,13 @@ int main(int argc, char** argv) {
     if (config.apply_map_changes && !config.watch_map_changes)
       throw rivermap::InputError("--apply-map-changes needs --map-changes FILE (the evidence it applies)");
     rivermap::service::ShoreServer server(config);
+    const auto manifest = server.manifest();  // one snapshot (a map update may replace the store's meanwhile)
     std::size_t stored = 0;
-    for (const auto& tile : server.manifest()->tiles) stored += tile.search.empty() ? 0 : 1;
+    for (const auto& tile : manifest->tiles) stored += tile.search.empty() ? 0 : 1;
     if (!quiet)
       std::fprintf(stderr, "rivermap-server: map %s (version %lld, %zu tiles, %zu with stored search structures%s), %zu workers, domain %d%s: serving\n",
-                   config.map_folder.string().c_str(), server.manifest()->map_version, server.manifest()->tiles.size(), stored,
-                   stored < server.manifest()->tiles.size() ? ": the others are built on first use; `rivermap-map index` stores them" : "",
+                   config.map_folder.string().c_str(), manifest->map_version, manifest->tiles.size(), stored,
+                   stored < manifest->tiles.size() ? ": the others are built on first use; `rivermap-map index` stores them" : "",
                    config.workers, static_cast<int>(config.domain_id), config.security_folder.empty() ? "" : ", DDS Security");
     if (!quiet && !config.standby_for.empty())
       std::fprintf(stderr, "rivermap-server: standing by for '%s' (taking over %.1f s after its last status)\n",

@@ -34,6 +34,7 @@ struct Options {
   int console_port = -1;  ///< negative: no console
   std::size_t workers = 2;
   bool live = false, secure = false;
+  bool keep_map_changes = false, apply_map_changes = false;
   rivermap::fleet::FleetSettings fleet;
 };
 
@@ -62,6 +63,12 @@ void addOptions(CLI::App& app, Options& o) {
                  "the server watches the map for changes and writes their list to this JSON file, every second, and its\n"
                  "evidence beside it (FILE.evidence); both are removed first (rivermap-server --map-changes; docs/service.md,\n"
                  "Map updates)");
+  app.add_flag("--keep-map-changes", o.keep_map_changes,
+               "--map-changes: keep the FILE and its evidence of an earlier run, so that this run's scans add to them (a\n"
+               "fleet run is one day of the river; docs/service.md)");
+  app.add_flag("--apply-map-changes", o.apply_map_changes,
+               "--map-changes: the server writes the persistent changes into --map as its next version (rivermap-server\n"
+               "--apply-map-changes): the map folder is changed");
   app.add_option("--restart-server-after", o.restart_after_s, "kill the server (SIGKILL) after this many seconds and start it again");
   app.add_option("--server-down", o.server_down_s, "how long the killed server stays down [s]")->capture_default_str();
   app.add_flag("--secure", o.secure,
@@ -159,7 +166,7 @@ class FleetServer {
  public:
   FleetServer(const Options& o, std::string boat_names) : o_(o), boat_names_(std::move(boat_names)) {
     fs::remove(o.fleet.out / "server.log");
-    if (!o.map_changes.empty()) {  // a fleet run's server watches its map from nothing (a restart within the run resumes)
+    if (!o.map_changes.empty() && !o.keep_map_changes) {  // from nothing (a restart within the run resumes)
       fs::remove(o.map_changes);
       fs::remove(o.map_changes + ".evidence");
     }
@@ -173,6 +180,7 @@ class FleetServer {
     const auto security = fleet.securityArgs(kServerIdentity);
     argv.insert(argv.end(), security.begin(), security.end());
     if (!o_.map_changes.empty()) argv.insert(argv.end(), {"--map-changes", o_.map_changes, "--map-changes-period", "1"});
+    if (o_.apply_map_changes) argv.push_back("--apply-map-changes");
     process_ = std::make_unique<rivermap::ChildProcess>(argv, fleet.env, (fleet.out / "server.log").string());
   }
   /// SIGKILL, `down_s` of silence, and a new server.
@@ -293,6 +301,10 @@ int main(int argc, char** argv) {
   Options options;
   addOptions(app, options);
   CLI11_PARSE(app, argc, argv);
+  if ((options.keep_map_changes || options.apply_map_changes) && options.map_changes.empty()) {
+    std::fprintf(stderr, "rivermap-fleet: --keep-map-changes and --apply-map-changes need --map-changes FILE\n");
+    return 2;
+  }
   try {
     return run(options);
   } catch (const std::exception& error) {

@@ -5,6 +5,7 @@ idlc_generate(TARGET rivermap_idl_generated
     "${CMAKE_CURRENT_SOURCE_DIR}/rivermap/relocalization.idl"
     "${CMAKE_CURRENT_SOURCE_DIR}/rivermap/tiles.idl"
     "${CMAKE_CURRENT_SOURCE_DIR}/rivermap/status.idl"
+    "${CMAKE_CURRENT_SOURCE_DIR}/rivermap/map_changes.idl"
   BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}"
   INCLUDES "${CMAKE_CURRENT_SOURCE_DIR}"
   WARNINGS no-implicit-extensibility)

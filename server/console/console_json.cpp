@@ -192,6 +192,41 @@ json tilesJson(const FleetView& view, const map::MapManifest* manifest) {
   return out;
 }
 
+json mapChangesJson(const FleetView& view, const ClockMap& clock) {
+  const MapChangesRecord& record = view.mapChanges();
+  json changes = json::array();
+  for (const auto& c : record.changes) {
+    json change = {{"state", c.state},
+                   {"kind", c.kind},
+                   {"voxels", c.voxels},
+                   {"voxel_m", c.voxel_m},
+                   {"min_m", {c.min_m[0], c.min_m[1], c.min_m[2]}},
+                   {"max_m", {c.max_m[0], c.max_m[1], c.max_m[2]}},
+                   {"boats", c.boats},
+                   {"boat_count", c.boat_count},
+                   {"days", c.days},
+                   {"day_count", c.day_count},
+                   {"first_seen_utc", c.first_seen_utc},
+                   {"last_seen_utc", c.last_seen_utc},
+                   {"votes_changed", c.votes_changed},
+                   {"votes_same", c.votes_same}};
+    if (c.state == "applied")
+      change.update({{"map_version", c.applied_map_version}, {"applied_utc", c.applied_utc},
+                     {"points_added", c.points_added}, {"points_removed", c.points_removed}});
+    changes.push_back(std::move(change));
+  }
+  return {{"from_server", record.host_s >= 0.0},
+          {"age_s", clock.age(record.host_s)},
+          {"server_id", record.server_id},
+          {"map_version", record.map_version},
+          {"scans", {{"offered", record.scans_offered}, {"used", record.scans_used}, {"ignored", record.scans_ignored},
+                     {"dropped", record.scans_dropped}, {"last_ignored_reason", record.last_ignored_reason}}},
+          {"pending", record.pending},
+          {"persistent", record.persistent},
+          {"applied", record.applied},
+          {"changes", std::move(changes)}};
+}
+
 json alertsJson(const AlertMonitor& alerts, const ClockMap& clock) {
   auto entry = [&](const Alert& a) {
     return json{{"kind", toString(a.kind)},

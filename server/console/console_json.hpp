@@ -1,5 +1,6 @@
 #pragma once
-// The console's views as JSON: the HTTP API (/api/fleet, /api/server, /api/boats/<id>, /api/tiles, /api/alerts)
+// The console's views as JSON: the HTTP API (/api/fleet, /api/server, /api/boats/<id>, /api/tiles, /api/map_changes,
+// /api/alerts)
 // and the WebSocket's live messages. docs/console.md documents every field. Ages are seconds before `now`;
 // times shown to people are UTC seconds (host time + ClockMap's offset).
 #include <nlohmann/json_fwd.hpp>
@@ -29,6 +30,8 @@ nlohmann::json serverJson(const FleetView& view, const ClockMap& clock);
 std::optional<nlohmann::json> boatJson(const FleetView& view, const std::string& boat, const ClockMap& clock);
 /// The catalog the server publishes, with each tile's provenance from the map folder when the console has it.
 nlohmann::json tilesJson(const FleetView& view, const map::MapManifest* manifest);
+/// The server's list of the map's pending, persistent and applied changes (rivermap/map_changes).
+nlohmann::json mapChangesJson(const FleetView& view, const ClockMap& clock);
 nlohmann::json alertsJson(const AlertMonitor& alerts, const ClockMap& clock);
 
 /// One WebSocket message: the poses that changed since `since_host_s`, the server's state and the active alerts.

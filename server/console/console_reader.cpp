@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "rivermap/map_changes.h"
 #include "rivermap/relocalization.h"
 #include "rivermap/status.h"
 #include "rivermap/tiles.h"
@@ -40,9 +41,10 @@ ConsoleReader::ConsoleReader(dds_domainid_t domain, const std::string& profile_x
   server_ = participant_.createReader(dds::Topic::kServerStatus, dds::kFleetPartition);
   correction_ = participant_.createReader(dds::Topic::kCorrection, dds::kEveryBoatPartition);
   catalog_ = participant_.createReader(dds::Topic::kTileCatalog, dds::kFleetPartition);
+  map_changes_ = participant_.createReader(dds::Topic::kMapChanges, dds::kFleetPartition);
   waitset_ = dds_create_waitset(participant_.handle());
   if (waitset_ < 0) throw std::runtime_error("console: cannot create a DDS waitset: " + dds::ddsError(waitset_));
-  for (dds_entity_t reader : {status_, pose_, fleet_, server_, correction_, catalog_}) {
+  for (dds_entity_t reader : {status_, pose_, fleet_, server_, correction_, catalog_, map_changes_}) {
     const dds_entity_t condition = dds_create_readcondition(reader, DDS_ANY_STATE);
     dds_waitset_attach(waitset_, condition, reader);
   }
@@ -62,6 +64,7 @@ std::size_t ConsoleReader::takeInto(FleetView& view, double host_s) {
   taken += takeAll<rivermap_msg_ServerStatus>(server_, [&](const auto& m) { view.onServerStatus(m, host_s); });
   taken += takeAll<rivermap_msg_Correction>(correction_, [&](const auto& m) { view.onCorrection(m, host_s); });
   taken += takeAll<rivermap_msg_TileCatalog>(catalog_, [&](const auto& m) { view.onCatalog(m, host_s); });
+  taken += takeAll<rivermap_msg_MapChangeList>(map_changes_, [&](const auto& m) { view.onMapChanges(m, host_s); });
   return taken;
 }
 

@@ -32,7 +32,7 @@ class ConsoleReader {
  private:
   dds::Participant participant_;
   dds_entity_t waitset_ = 0;
-  dds_entity_t status_ = 0, pose_ = 0, fleet_ = 0, server_ = 0, correction_ = 0, catalog_ = 0;
+  dds_entity_t status_ = 0, pose_ = 0, fleet_ = 0, server_ = 0, correction_ = 0, catalog_ = 0, map_changes_ = 0;
 };
 
 }  // namespace rivermap::console

@@ -37,6 +37,7 @@ std::optional<HttpReply> ConsoleService::answer(const std::string& path) {
   if (path == "/api/fleet") return jsonReply(fleetJson(view_, clock));
   if (path == "/api/server") return jsonReply(serverJson(view_, clock));
   if (path == "/api/tiles") return jsonReply(tilesJson(view_, manifest_ ? &*manifest_ : nullptr));
+  if (path == "/api/map_changes") return jsonReply(mapChangesJson(view_, clock));
   if (path == "/api/alerts") return jsonReply(alertsJson(alerts_, clock));
   constexpr std::string_view kBoats = "/api/boats/";
   if (path.rfind(kBoats, 0) == 0) {

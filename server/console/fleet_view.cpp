@@ -168,4 +168,66 @@ void FleetView::onCatalog(const rivermap_msg_TileCatalog& catalog, double host_s
   catalog_.host_s = host_s;
 }
 
+namespace {
+
+const char* stateName(rivermap_msg_MapChangeState state) {
+  switch (state) {
+    case rivermap_msg_CHANGE_PENDING: return "pending";
+    case rivermap_msg_CHANGE_PERSISTENT: return "persistent";
+    case rivermap_msg_CHANGE_APPLIED: return "applied";
+  }
+  return "unknown";
+}
+
+template <typename Sequence>
+std::vector<std::string> stringsOf(const Sequence& sequence) {
+  std::vector<std::string> out;
+  for (std::uint32_t i = 0; i < sequence._length; ++i) out.push_back(dds::fromBounded(sequence._buffer[i]));
+  return out;
+}
+
+}  // namespace
+
+void FleetView::onMapChanges(const rivermap_msg_MapChangeList& list, double host_s) {
+  MapChangesRecord& record = map_changes_;
+  record.server_id = dds::fromBounded(list.server_id);
+  record.stamp_s = dds::toSeconds(list.stamp);
+  record.map_version = list.map_version;
+  record.scans_offered = list.scans_offered;
+  record.scans_used = list.scans_used;
+  record.scans_ignored = list.scans_ignored;
+  record.scans_dropped = list.scans_dropped;
+  record.last_ignored_reason = dds::fromBounded(list.last_ignored_reason);
+  record.pending = list.pending;
+  record.persistent = list.persistent;
+  record.applied = list.applied;
+  record.changes.clear();
+  for (std::uint32_t i = 0; i < list.changes._length; ++i) {
+    const rivermap_msg_MapChangeEntry& e = list.changes._buffer[i];
+    MapChangeRow row;
+    row.state = stateName(e.state);
+    row.kind = e.kind == rivermap_msg_CHANGE_REMOVED ? "removed" : e.kind == rivermap_msg_CHANGE_ADDED ? "added" : "unknown";
+    row.voxels = e.voxels;
+    row.voxel_m = e.voxel_m;
+    for (int a = 0; a < 3; ++a) {
+      row.min_m[a] = e.min_m[a];
+      row.max_m[a] = e.max_m[a];
+    }
+    row.boats = stringsOf(e.boats);
+    row.days = stringsOf(e.days);
+    row.boat_count = e.boat_count;
+    row.day_count = e.day_count;
+    row.first_seen_utc = dds::fromBounded(e.first_seen_utc);
+    row.last_seen_utc = dds::fromBounded(e.last_seen_utc);
+    row.votes_changed = e.votes_changed;
+    row.votes_same = e.votes_same;
+    row.applied_map_version = e.applied_map_version;
+    row.applied_utc = dds::fromBounded(e.applied_utc);
+    row.points_added = e.points_added;
+    row.points_removed = e.points_removed;
+    record.changes.push_back(std::move(row));
+  }
+  record.host_s = host_s;
+}
+
 }  // namespace rivermap::console

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rivermap/map_changes.h"
 #include "rivermap/relocalization.h"
 #include "rivermap/status.h"
 #include "rivermap/tiles.h"
@@ -85,6 +86,32 @@ struct CatalogRecord {
   double host_s = -1.0;
 };
 
+/// One change of the server's list (MapChangeEntry), in plain strings.
+struct MapChangeRow {
+  std::string state, kind;  ///< "pending" / "persistent" / "applied"; "added" / "removed"
+  std::uint32_t voxels = 0;
+  double voxel_m = 0.0;
+  double min_m[3] = {0, 0, 0}, max_m[3] = {0, 0, 0};
+  std::vector<std::string> boats, days;  ///< the first kMaxChangeBoats
+  std::uint32_t boat_count = 0, day_count = 0;
+  std::string first_seen_utc, last_seen_utc;
+  std::uint64_t votes_changed = 0, votes_same = 0;
+  std::uint32_t applied_map_version = 0, points_added = 0, points_removed = 0;
+  std::string applied_utc;
+};
+
+/// The server's last MapChangeList.
+struct MapChangesRecord {
+  std::string server_id;
+  double stamp_s = 0.0;
+  std::uint32_t map_version = 0;
+  std::uint64_t scans_offered = 0, scans_used = 0, scans_ignored = 0, scans_dropped = 0;
+  std::string last_ignored_reason;
+  std::uint32_t pending = 0, persistent = 0, applied = 0;
+  std::vector<MapChangeRow> changes;
+  double host_s = -1.0;  ///< negative: none received (the server watches no changes, or none yet)
+};
+
 class FleetView {
  public:
   static constexpr double kTrailStep_s = 1.0;
@@ -99,10 +126,12 @@ class FleetView {
   void onServerStatus(const rivermap_msg_ServerStatus& status, double host_s);
   void onCorrection(const rivermap_msg_Correction& correction, double host_s);
   void onCatalog(const rivermap_msg_TileCatalog& catalog, double host_s);
+  void onMapChanges(const rivermap_msg_MapChangeList& list, double host_s);
 
   const std::map<std::string, BoatRecord>& boats() const { return boats_; }
   const ServerRecord& server() const { return server_; }
   const CatalogRecord& catalog() const { return catalog_; }
+  const MapChangesRecord& mapChanges() const { return map_changes_; }
   /// Counts samples dropped because they named no boat or one past kMaxBoats.
   std::size_t samplesDropped() const { return samples_dropped_; }
 
@@ -113,6 +142,7 @@ class FleetView {
   std::map<std::string, BoatRecord> boats_;
   ServerRecord server_;
   CatalogRecord catalog_;
+  MapChangesRecord map_changes_;
   std::size_t samples_dropped_ = 0;
 };
 

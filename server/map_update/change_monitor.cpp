@@ -11,9 +11,9 @@
 namespace rivermap::map_update {
 
 ChangeMonitor::ChangeMonitor(const ChangeMonitorConfig& config, double tile_size_m, long long map_version,
-                             TileFilesLoader load_tile, MapUpdater update_map)
+                             TileFilesLoader load_tile, MapUpdater update_map, ChangeListListener on_list)
     : config_(config), tile_size_m_(tile_size_m), map_version_(map_version), load_tile_(std::move(load_tile)),
-      update_map_(std::move(update_map)), free_space_(tile_size_m), evidence_(config.evidence) {
+      update_map_(std::move(update_map)), on_list_(std::move(on_list)), free_space_(tile_size_m), evidence_(config.evidence) {
   stats_.map_version = map_version;
   if (config_.judge_additions_by_free_space)
     evidence_.setSeenFree([this](const Eigen::Vector3d& p_map) { return free_space_.seenFree(p_map); });
@@ -219,6 +219,7 @@ void ChangeMonitor::writeList() {
     for (const auto& c : changes) ++(c.persistent ? stats_.persistent : stats_.pending);
     stats = stats_;
   }
+  if (on_list_) on_list_(changes, stats);
   if (config_.changes_file.empty()) return;
   const std::string text = changeListJson(changes, stats, map_version_, tile_size_m_);
   try {  // the evidence first: a list never names changes whose evidence is not on disk

@@ -59,14 +59,17 @@ struct MapTileFiles {
 using TileFilesLoader = std::function<MapTileFiles(map::TileId)>;
 /// Writes the map's next version with the persistent changes (writeMapUpdate) and serves it; may throw.
 using MapUpdater = std::function<MapUpdateSummary(const std::vector<MapChange>& persistent)>;
+/// Told the list each time the monitor writes it (on the monitor's thread; must not throw).
+using ChangeListListener = std::function<void(const std::vector<MapChange>& changes, const ChangeMonitorStats& stats)>;
 
 class ChangeMonitor {
  public:
   /// Reads the evidence an earlier run left beside the list (of the same map version; another version's is
   /// left alone, logged, and overwritten); throws InputError naming the file and field when it cannot be read.
-  /// `update_map` empty: changes are listed, never applied.
+  /// `update_map` empty: changes are listed, never applied. `on_list`: also told the list at each write
+  /// (with or without a changes file).
   ChangeMonitor(const ChangeMonitorConfig& config, double tile_size_m, long long map_version, TileFilesLoader load_tile,
-                MapUpdater update_map = {});
+                MapUpdater update_map = {}, ChangeListListener on_list = {});
   /// Stops the thread after the queued scans and writes the list a last time.
   ~ChangeMonitor();
   ChangeMonitor(const ChangeMonitor&) = delete;
@@ -99,6 +102,7 @@ class ChangeMonitor {
   long long map_version_;
   TileFilesLoader load_tile_;
   MapUpdater update_map_;
+  ChangeListListener on_list_;
   std::size_t persistent_voxels_ = 0;  ///< at the last look (the thread's alone)
   double persistent_since_s_ = 0.0;    ///< steady time that count was first seen
   MapFreeSpace free_space_;  // the thread's alone

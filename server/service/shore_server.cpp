@@ -6,6 +6,7 @@
 
 #include "rivermap/relocalization.h"
 #include "rivermap/tiles.h"
+#include "server/service/map_change_message.hpp"
 #include "server/service/tile_transfer.hpp"
 #include "shared/core/clocks.hpp"
 #include "shared/core/input_error.hpp"
@@ -62,6 +63,7 @@ ShoreServer::ShoreServer(ShoreServerConfig config)
   dds_waitset_attach(waitset_, dds_create_readcondition(tile_request_reader_, DDS_ANY_STATE), 1);
 
   if (config_.watch_map_changes) {
+    map_changes_writer_ = participant_.createWriter(dds::Topic::kMapChanges, dds::kFleetPartition);
     // The map holds its height band only: what lies above or below it is not the map's to change.
     auto& evidence = config_.map_changes.evidence;
     const auto manifest = store_.manifest();
@@ -77,7 +79,9 @@ ShoreServer::ShoreServer(ShoreServerConfig config)
           if (!entry) return map_update::MapTileFiles{};
           return map_update::MapTileFiles{map::readTilePoints(store_.folder(), *entry), store_.folder() / entry->bt};
         },
-        std::move(updater));
+        std::move(updater), [this](const std::vector<map_update::MapChange>& changes, const map_update::ChangeMonitorStats& stats) {
+          publishMapChanges(changes, stats);
+        });
   }
   const std::size_t workers = std::max<std::size_t>(1, config_.workers);
   for (std::size_t i = 0; i < workers; ++i)
@@ -113,6 +117,13 @@ map_update::MapUpdateSummary ShoreServer::updateMap(const std::vector<map_update
                  summary.map_version, error.what());
   }
   return summary;
+}
+
+// On the change monitor's thread, each time it writes its list: for the console.
+void ShoreServer::publishMapChanges(const std::vector<map_update::MapChange>& changes, const map_update::ChangeMonitorStats& stats) {
+  const MapChangeMessage message(config_.server_id, utcSeconds(), changes, stats, *store_.manifest(), config_.map_changes.evidence.voxel_m);
+  const dds_return_t rc = dds_write(map_changes_writer_, &message.sample());
+  if (rc != DDS_RETCODE_OK) std::fprintf(stderr, "rivermap-server: map changes not published: %s\n", dds::ddsError(rc).c_str());
 }
 
 void ShoreServer::publishCatalog() {

@@ -95,6 +95,7 @@ class ShoreServer {
     rivermap_msg_FleetEntry entry{};
   };
   void publishCatalog();
+  void publishMapChanges(const std::vector<map_update::MapChange>& changes, const map_update::ChangeMonitorStats& stats);
   /// The monitor's thread: the map's next version written and taken by the store.
   map_update::MapUpdateSummary updateMap(const std::vector<map_update::MapChange>& persistent);
   void publishStatus(double now_s);
@@ -122,7 +123,7 @@ class ShoreServer {
   dds_entity_t upload_reader_ = 0, tile_request_reader_ = 0, active_status_reader_ = 0;
   double active_seen_s_ = 0.0;  ///< steady time of the active server's last status (a standby)
   bool answering_ = true;       ///< false while a standby's active server is alive
-  dds_entity_t catalog_writer_ = 0, server_status_writer_ = 0, fleet_writer_ = 0;
+  dds_entity_t catalog_writer_ = 0, server_status_writer_ = 0, fleet_writer_ = 0, map_changes_writer_ = 0;
   BoatWriters boat_writers_;  ///< corrections and tile chunks, one partition per boat
   SenderPartitions upload_senders_, tile_request_senders_;
   UploadThrottle throttle_;  ///< used by the DDS thread only

@@ -1,5 +1,6 @@
 #include "shared/dds/service_topics.hpp"
 
+#include "rivermap/map_changes.h"
 #include "rivermap/relocalization.h"
 #include "rivermap/status.h"
 #include "rivermap/tiles.h"
@@ -17,6 +18,7 @@ const TopicSpec& topicSpec(Topic topic) {
       {"rivermap/server_status", &rivermap_msg_ServerStatus_desc, true, true, 1},
       {"rivermap/fleet_status", &rivermap_msg_FleetEntry_desc, true, true, 1},
       {"rivermap/boat_pose", &rivermap_msg_BoatPose_desc, false, false, 1},
+      {"rivermap/map_changes", &rivermap_msg_MapChangeList_desc, true, true, 1},
   };
   return kSpecs[static_cast<int>(topic)];
 }

@@ -9,7 +9,7 @@ namespace rivermap::dds {
 
 enum class Topic {
   kScanUpload, kCorrection, kTileCatalog, kTileRequest, kTileChunk, kBoatStatus, kServerStatus, kFleetStatus,
-  kBoatPose
+  kBoatPose, kMapChanges
 };
 
 struct TopicSpec {

@@ -14,9 +14,11 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "rivermap/map_changes.h"
 #include "rivermap/relocalization.h"
 #include "rivermap/status.h"
 #include "rivermap/tiles.h"
+#include "server/service/map_change_message.hpp"
 #include "shared/core/child_process.hpp"
 #include "shared/dds/dds_profile.hpp"
 #include "shared/dds/message_conversions.hpp"
@@ -125,7 +127,10 @@ class FakeFleet {
     fleet_ = participant_.createWriter(dds::Topic::kFleetStatus, dds::kFleetPartition);
     correction_ = participant_.createWriter(dds::Topic::kCorrection, dds::boatPartition("boat-any"));
     catalog_ = participant_.createWriter(dds::Topic::kTileCatalog, dds::kFleetPartition);
+    map_changes_ = participant_.createWriter(dds::Topic::kMapChanges, dds::kFleetPartition);
   }
+
+  void publishMapChanges(const service::MapChangeMessage& message) { dds_write(map_changes_, &message.sample()); }
 
   void publishBoat(const std::string& boat, double x_m, double y_m) {
     rivermap_msg_BoatPose pose{};
@@ -209,7 +214,7 @@ class FakeFleet {
     return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   }
   dds::Participant participant_;
-  dds_entity_t status_, pose_, server_, fleet_, correction_, catalog_;
+  dds_entity_t status_, pose_, server_, fleet_, correction_, catalog_, map_changes_;
 };
 
 TEST_F(ConsoleApiTest, FleetServerBoatsAndTilesFromTheTopics) {
@@ -261,6 +266,100 @@ TEST_F(ConsoleApiTest, FleetServerBoatsAndTilesFromTheTopics) {
   EXPECT_EQ(page.status, 200);
   EXPECT_NE(page.headers.find("text/html"), std::string::npos);
   EXPECT_NE(page.body.find("rivermap console"), std::string::npos);
+}
+
+// The server's list as its own code builds it (MapChangeMessage from the monitor's changes and the map's
+// updates), over DDS to the console's API: order, counts, bounds and provenance.
+TEST_F(ConsoleApiTest, MapChangesFromTheServersList) {
+  const unsigned short port = startConsole();
+  ASSERT_NE(port, 0) << consoleLog();
+  EXPECT_EQ(json::parse(request(port, "/api/map_changes").body)["from_server"], false);
+
+  map_update::MapChange pending;  // the bigger one, seen by more boats than a sample lists
+  pending.kind = map_update::ChangeKind::kAdded;
+  pending.voxels.resize(9);
+  pending.min_m = Eigen::Vector3d(10.0, 20.0, 0.5);
+  pending.max_m = Eigen::Vector3d(11.0, 21.5, 1.0);
+  for (int b = 0; b < 20; ++b) pending.provenance.boats.push_back("boat-" + std::to_string(100 + b));
+  pending.provenance.days = {19599};  // 2023-08-30
+  pending.provenance.first_seen_s = pending.provenance.last_seen_s = 1693390500.25;  // 2023-08-30T10:15:00.250Z
+  map_update::MapChange small = pending;
+  small.voxels.resize(4);
+  small.provenance.boats = {"boat-1"};
+  map_update::MapChange persistent;
+  persistent.kind = map_update::ChangeKind::kRemoved;
+  persistent.persistent = true;
+  persistent.voxels.resize(5);
+  persistent.provenance.boats = {"boat-1", "boat-2", "boat-3"};
+  persistent.provenance.days = {19599, 19600};
+  persistent.provenance.voxel_votes_changed = 40;
+  persistent.provenance.voxel_votes_same = 2;
+  map_update::ChangeMonitorStats stats;
+  stats.offered = 30;
+  stats.used = 28;
+  stats.ignored = 2;
+  stats.map_version = 3;
+  stats.last_ignored_reason = "no tile near the scan";
+  map::MapManifest manifest;
+  for (long long version : {2, 3}) {
+    map::MapUpdateRecord update;
+    update.map_version = version;
+    update.applied_utc = "2023-08-31T18:00:0" + std::to_string(version) + "Z";
+    update.kind = "removed";
+    update.voxels = 17;
+    update.points_removed = 433;
+    update.boats = {"boat-1", "boat-2", "boat-3"};
+    update.days = {"2023-08-30", "2023-08-31"};
+    manifest.updates.push_back(update);
+  }
+  const service::MapChangeMessage message("shore-1", 1693500000.0, {small, pending, persistent}, stats, manifest, 0.5);
+  FakeFleet fleet;
+  const json list = waitFor(port, "/api/map_changes", [&](const json& j) {
+    fleet.publishMapChanges(message);
+    return j["from_server"] == true;
+  });
+  EXPECT_EQ(list["server_id"], "shore-1");
+  EXPECT_EQ(list["map_version"], 3);
+  EXPECT_EQ(list["scans"]["offered"], 30);
+  EXPECT_EQ(list["scans"]["ignored"], 2);
+  EXPECT_EQ(list["scans"]["last_ignored_reason"], "no tile near the scan");
+  EXPECT_EQ(list["pending"], 2);
+  EXPECT_EQ(list["persistent"], 1);
+  EXPECT_EQ(list["applied"], 2);
+  const json& changes = list["changes"];
+  ASSERT_EQ(changes.size(), 5u);
+  // Persistent first, then pending (most voxels first), then the applied updates (newest first).
+  EXPECT_EQ(changes[0]["state"], "persistent");
+  EXPECT_EQ(changes[0]["kind"], "removed");
+  EXPECT_EQ(changes[0]["days"], json({"2023-08-30", "2023-08-31"}));
+  EXPECT_EQ(changes[0]["votes_changed"], 40);
+  EXPECT_EQ(changes[1]["state"], "pending");
+  EXPECT_EQ(changes[1]["voxels"], 9);
+  EXPECT_EQ(changes[1]["boat_count"], 20);
+  EXPECT_EQ(changes[1]["boats"].size(), static_cast<std::size_t>(rivermap_msg_kMaxChangeBoats));
+  EXPECT_EQ(changes[1]["boats"][0], "boat-100");
+  EXPECT_EQ(changes[1]["first_seen_utc"], "2023-08-30T10:15:00.250Z");
+  EXPECT_EQ(changes[1]["min_m"], json({10.0, 20.0, 0.5}));
+  EXPECT_FALSE(changes[1].contains("map_version"));
+  EXPECT_EQ(changes[2]["voxels"], 4);
+  EXPECT_EQ(changes[3]["state"], "applied");
+  EXPECT_EQ(changes[3]["map_version"], 3);
+  EXPECT_EQ(changes[3]["applied_utc"], "2023-08-31T18:00:03Z");
+  EXPECT_EQ(changes[3]["points_removed"], 433);
+  EXPECT_EQ(changes[3]["boats"], json({"boat-1", "boat-2", "boat-3"}));
+  EXPECT_EQ(changes[4]["map_version"], 2);
+}
+
+// More changes than a sample holds: the first kMaxListedChanges go, the counts say how many there are.
+TEST(MapChangeMessage, ListsAtMostTheBoundAndCountsAll) {
+  std::vector<map_update::MapChange> changes(rivermap_msg_kMaxListedChanges + 10);
+  for (std::size_t i = 0; i < changes.size(); ++i) changes[i].voxels.resize(4 + i);
+  const service::MapChangeMessage message("shore-1", 0.0, changes, {}, map::MapManifest{}, 0.5);
+  const rivermap_msg_MapChangeList& sample = message.sample();
+  EXPECT_EQ(sample.pending, changes.size());
+  ASSERT_EQ(sample.changes._length, rivermap_msg_kMaxListedChanges);
+  EXPECT_EQ(sample.changes._buffer[0].voxels, 4 + changes.size() - 1);  // the largest first
+  EXPECT_EQ(sample.changes._buffer[0].boats._length, 0u);
 }
 
 TEST_F(ConsoleApiTest, ServerGoneIsAnAlertOnceItsStatusStops) {

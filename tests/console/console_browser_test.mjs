@@ -2,7 +2,8 @@
 // page's own node_modules) drives Debian's Chromium headless against rivermap-console, started by
 // rivermap-fleet --console beside the server and three boats. Checks that the page shows the three boats,
 // that their positions change, that a click on a boat opens its correction log, that killing the server raises
-// "server gone" within 3 s (and that it clears once the server is back), and writes a screenshot.
+// "server gone" within 3 s (and that it clears once the server is back), that the map-changes panel shows the
+// server's list (scans voted, the same rows as the API), and writes a screenshot.
 // Usage: node console_browser_test.mjs <web folder> <out folder> <rivermap-fleet> <fleet arguments...>
 import { spawn } from "node:child_process";
 import { createRequire } from "node:module";
@@ -100,6 +101,20 @@ try {
   await until("'server gone' cleared after the restart",
               async () => (await page.$('#banner [data-kind="server_gone"]')) === null, 30000);
   check(true, "'server gone' cleared once the server was back");
+  // The server's change list, over DDS to the console and the page: the scans it voted, the rows of the API.
+  const listed = async () => {
+    const text = (await (await page.$('[data-testid="map-changes-summary"]'))?.textContent()) ?? "";
+    const voted = Number((text.match(/scans \d+ offered, (\d+) voted/) ?? [])[1] ?? 0);
+    const rows = (await page.$$('[data-testid="map-changes-table"] tbody tr')).length;
+    const api = await page.evaluate(async () => (await (await fetch("api/map_changes", { cache: "no-store" })).json()));
+    return { voted, rows, api_rows: api.changes.length, text };
+  };
+  await until("the map changes panel with voted scans", async () => (await listed()).voted > 0, 30000);
+  await until("the panel's rows as the API's", async () => { const l = await listed(); return l.rows === l.api_rows; }, 15000);
+  const changes = await listed();
+  check(changes.voted > 0 && changes.rows === changes.api_rows,
+        `the map changes panel shows the restarted server's list (${changes.text}; ${changes.rows} rows, as /api/map_changes)`);
+
   check(pageErrors.length === 0, `no script errors on the page${pageErrors.length ? ": " + pageErrors.join("; ") : ""}`);
 } catch (error) {
   process.exitCode = 1;

@@ -27,7 +27,7 @@ const std::map<std::string, Topic> kTopics{{"scan_upload", Topic::kScanUpload}, 
                                           {"tile_catalog", Topic::kTileCatalog}, {"tile_request", Topic::kTileRequest},
                                           {"tile_chunk", Topic::kTileChunk},     {"boat_status", Topic::kBoatStatus},
                                           {"server_status", Topic::kServerStatus}, {"fleet_status", Topic::kFleetStatus},
-                                          {"boat_pose", Topic::kBoatPose}};
+                                          {"boat_pose", Topic::kBoatPose},     {"map_changes", Topic::kMapChanges}};
 
 struct Options {
   std::string profile, security, boat, forge_correction_for, forge_upload_as;

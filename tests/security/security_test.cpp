@@ -158,7 +158,7 @@ TEST_F(security_fleet, ABoatCannotPublishAsAnotherNorReadItsCorrections) {
                        "--try-writer", "tile_request@boat/boat-b", "--try-reader", "correction@boat/boat-b",
                        "--try-reader", "tile_chunk@boat/boat-b", "--try-reader", "correction@boat/*",
                        "--try-reader", "boat_pose@boat/*", "--try-reader", "fleet_status@fleet",
-                       "--try-writer", "scan_upload@boat/boat-a", "--try-reader", "correction@boat/boat-a",
+                       "--try-reader", "map_changes@fleet", "--try-writer", "scan_upload@boat/boat-a", "--try-reader", "correction@boat/boat-a",
                        // then, from its own partition, uploads that claim to be boat-b's
                        "--boat", "boat-a", "--forge-upload-as", "boat-b", "--seconds", kSailFor});
   const auto a = report("boat-a"), b = report("boat-b");
@@ -166,7 +166,7 @@ TEST_F(security_fleet, ABoatCannotPublishAsAnotherNorReadItsCorrections) {
   for (const char* refused : {"scan_upload@boat/boat-b", "tile_request@boat/boat-b"})
     EXPECT_EQ(value(a, std::string("writer:") + refused), "refused") << refused;
   for (const char* refused : {"correction@boat/boat-b", "tile_chunk@boat/boat-b", "correction@boat/*", "boat_pose@boat/*",
-                              "fleet_status@fleet"})
+                              "fleet_status@fleet", "map_changes@fleet"})
     EXPECT_EQ(value(a, std::string("reader:") + refused), "refused") << refused;
   EXPECT_EQ(value(a, "writer:scan_upload@boat/boat-a"), "allowed") << peerLog("boat-a");
   EXPECT_EQ(value(a, "reader:correction@boat/boat-a"), "allowed");
@@ -212,17 +212,18 @@ TEST_F(security_fleet, OnlyTheServerPublishesCorrectionsThatABoatTakes) {
                        "--try-writer", "correction@boat/boat-b", "--try-writer", "tile_chunk@boat/boat-a"});
   startPeer("console", {"--security", env().identity("console").string(), "--try-writer", "correction@boat/boat-a",
                         "--try-writer", "boat_status@boat/boat-a", "--try-writer", "scan_upload@boat/boat-a",
-                        "--try-reader", "correction@boat/*", "--try-reader", "boat_pose@boat/*",
-                        "--try-reader", "server_status@fleet"});
+                        "--try-writer", "map_changes@fleet", "--try-reader", "correction@boat/*",
+                        "--try-reader", "boat_pose@boat/*", "--try-reader", "server_status@fleet",
+                        "--try-reader", "map_changes@fleet"});
   // A participant without a certificate writes corrections for boat-a into boat-a's partition, while boat-a sails.
   startPeer("rogue", {"--forge-correction-for", "boat-a", "--seconds", kSailFor});
   startPeer("boat-a", {"--security", env().identity("boat-a").string(), "--boat", "boat-a", "--seconds", kSailFor});
   const auto b = report("boat-b"), console = report("console"), rogue = report("rogue"), a = report("boat-a");
   for (const char* refused : {"correction@boat/boat-a", "correction@boat/boat-b", "tile_chunk@boat/boat-a"})
     EXPECT_EQ(value(b, std::string("writer:") + refused), "refused") << refused << "\n" << peerLog("boat-b");
-  for (const char* refused : {"correction@boat/boat-a", "boat_status@boat/boat-a", "scan_upload@boat/boat-a"})
+  for (const char* refused : {"correction@boat/boat-a", "boat_status@boat/boat-a", "scan_upload@boat/boat-a", "map_changes@fleet"})
     EXPECT_EQ(value(console, std::string("writer:") + refused), "refused") << refused << "\n" << peerLog("console");
-  for (const char* allowed : {"correction@boat/*", "boat_pose@boat/*", "server_status@fleet"})
+  for (const char* allowed : {"correction@boat/*", "boat_pose@boat/*", "server_status@fleet", "map_changes@fleet"})
     EXPECT_EQ(value(console, std::string("reader:") + allowed), "allowed") << allowed << "\n" << peerLog("console");
   EXPECT_EQ(value(rogue, "forge_writer"), "allowed");
   EXPECT_GE(count(rogue, "forged_written"), 10);

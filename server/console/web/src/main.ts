@@ -6,9 +6,10 @@ import { BoatDetailView } from "./boat_detail";
 import { renderCatalog } from "./catalog";
 import { FleetTable } from "./fleet_table";
 import { utcTime } from "./format";
+import { renderMapChanges } from "./map_changes";
 import { legend, MapView } from "./map_view";
 import { ServerPanel } from "./server_panel";
-import type { BoatRow, LiveMessage, Tiles } from "./types";
+import type { BoatRow, LiveMessage, MapChanges, Tiles } from "./types";
 
 function byId<T extends HTMLElement>(id: string): T {
   const element = document.getElementById(id);
@@ -54,7 +55,11 @@ async function loadSnapshot(): Promise<void> {
   renderCatalog(byId("catalog"), tiles);
   applyBoats(snapshot.boats);
   map.fitBoats();
-  await Promise.all([server.loadHistory(), alerts.loadLog()]);
+  await Promise.all([server.loadHistory(), alerts.loadLog(), loadMapChanges()]);
+}
+
+async function loadMapChanges(): Promise<void> {
+  renderMapChanges(byId("map-changes"), await getJson<MapChanges>("api/map_changes"));
 }
 
 let activeAlerts = "";
@@ -85,9 +90,10 @@ connectLive(
     connection.className = "connection down";
   },
 );
-// The catalog and the alert log change rarely: a slow refresh rather than a push.
+// The catalog, the map's changes and the alert log change rarely: a slow refresh rather than a push.
 window.setInterval(() => {
   void alerts.loadLog();
+  void loadMapChanges();
   void getJson<Tiles>("api/tiles").then((tiles) => {
     map.showTiles(tiles);
     renderCatalog(byId("catalog"), tiles);

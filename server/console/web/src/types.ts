@@ -117,6 +117,39 @@ export interface Tiles {
   provenance?: { map_version: number; built_utc: string; band_z_m: [number, number]; passes: { scenario: string; pass: string; start_utc: string; trajectory: string; water_level_m: number; water_level_source: string; sweeps_used: number; gnss_fixed: number }[] };
 }
 
+export interface MapChange {
+  state: "pending" | "persistent" | "applied";
+  kind: "added" | "removed";
+  voxels: number;
+  voxel_m: number;
+  min_m: [number, number, number];
+  max_m: [number, number, number];
+  boats: string[];
+  boat_count: number;
+  days: string[];
+  day_count: number;
+  first_seen_utc: string;
+  last_seen_utc: string;
+  votes_changed: number;
+  votes_same: number;
+  map_version?: number;
+  applied_utc?: string;
+  points_added?: number;
+  points_removed?: number;
+}
+
+export interface MapChanges {
+  from_server: boolean;
+  age_s: number;
+  server_id: string;
+  map_version: number;
+  scans: { offered: number; used: number; ignored: number; dropped: number; last_ignored_reason: string };
+  pending: number;
+  persistent: number;
+  applied: number;
+  changes: MapChange[];
+}
+
 export interface LiveMessage {
   type: "live";
   utc_s: number;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 
 namespace rivermap::relocalization {
@@ -371,13 +372,18 @@ bool Relocalizer::scoreAtPrior(Attempt& attempt) const {
 Relocalizer::FineMatch Relocalizer::registerFine(Attempt& attempt, const Eigen::Isometry3d& T_start) {
   const auto stage = Clock::now();
   FineMatch match = refine(T_start, attempt.pull);
+  profileFine(attempt, match);
+  attempt.result.timings.fine_ms += msSince(stage);
+  return match;
+}
+
+// The valley profile of an ICP match: moves it to the profile's minimum and keeps the profile's readings.
+void Relocalizer::profileFine(const Attempt& attempt, FineMatch& match) {
   const ValleyProfile& profile = alongValley(match, attempt.pull);
   match.valley.evidence = profile.evidence * attempt.valley_per_point;
   match.valley.second_gap = profile.second_gap * attempt.valley_per_point;
   match.valley.shift_m = profile.best_offset_m;
   match.valley.second_distance_m = profile.second_offset_m - profile.best_offset_m;
-  attempt.result.timings.fine_ms += msSince(stage);
-  return match;
 }
 
 // Distinct peaks scoring nearly as high as the best, refined the same way: each is the same solution, a
@@ -398,7 +404,9 @@ bool Relocalizer::checkDistinctPeaks(Attempt& attempt) {
       result.second_peak = other.pose;
     }
     if (onProfiledStretch(attempt.best, other.pose)) continue;
-    const FineMatch alternative = registerFine(attempt, attempt.guessAt(other.pose));
+    const std::optional<FineMatch> refined = registerAlternative(attempt, attempt.guessAt(other.pose));
+    if (!refined) continue;
+    const FineMatch& alternative = *refined;
     if (!apart(alternative.T_map_sensor, attempt.best.T_map_sensor, config_.same_solution_m, config_.same_solution_rad)) continue;
     const double cost = alternative.evaluation.cost, best_cost = attempt.best.evaluation.cost;
     if (cost < best_cost + config_.ambiguity_margin && best_cost < cost + config_.ambiguity_margin)
@@ -406,6 +414,19 @@ bool Relocalizer::checkDistinctPeaks(Attempt& attempt) {
     if (cost < best_cost) attempt.best = alternative;
   }
   return true;
+}
+
+// An alternative's fine registration: its ICP first; where that converges onto the stretch the best's valley
+// profile covered, it is the same valley (nullopt: no profile of its own), else profiled as the best was.
+std::optional<Relocalizer::FineMatch> Relocalizer::registerAlternative(Attempt& attempt, const Eigen::Isometry3d& T_start) {
+  const auto stage = Clock::now();
+  FineMatch match = refine(T_start, attempt.pull);
+  const Eigen::Isometry3d& T = match.T_map_sensor;
+  const bool same_valley = onProfiledStretch(attempt.best, Eigen::Vector3d(T.translation().x(), T.translation().y(), yawOf(T.linear())));
+  if (!same_valley) profileFine(attempt, match);
+  attempt.result.timings.fine_ms += msSince(stage);
+  if (same_valley) return std::nullopt;
+  return match;
 }
 
 // A peak on the stretch the valley profile of `best` has already covered (along its weakest direction, and

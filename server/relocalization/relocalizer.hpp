@@ -13,7 +13,8 @@
 //     other axes re-optimized (ValleyProfiler); its minimum is the answer along that direction, which the
 //     ICP alone reaches only from a few cm; a profile that hardly rises beside its minimum means the
 //     direction is not determined (degenerate), a second minimum nearly as low that it is ambiguous;
-//  5. ambiguity (checkDistinctPeaks): distinct peaks scoring nearly as high are refined too; one that ends
+//  5. ambiguity (checkDistinctPeaks): distinct peaks scoring nearly as high are refined too (their ICP, and
+//     their own valley profile unless the ICP ends on the stretch the answer's profile covered); one that ends
 //     elsewhere with nearly as low a cost makes the match ambiguous (failed), one that ends at the same pose
 //     is the same peak;
 //  6. verdict (reportMatch, judgeMatch): inliers, fitness, information, degeneracy, covariance at the matched
@@ -23,6 +24,7 @@
 // RelocalizationMethod: another plugs in beside it through that interface.
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "server/relocalization/coarse_matcher.hpp"
@@ -114,6 +116,8 @@ class Relocalizer final : public RelocalizationMethod {
   bool searchCoarse(Attempt& attempt);
   bool scoreAtPrior(Attempt& attempt) const;
   FineMatch registerFine(Attempt& attempt, const Eigen::Isometry3d& T_start);
+  std::optional<FineMatch> registerAlternative(Attempt& attempt, const Eigen::Isometry3d& T_start);
+  void profileFine(const Attempt& attempt, FineMatch& match);
   bool checkDistinctPeaks(Attempt& attempt);
   void reportMatch(Attempt& attempt) const;
   bool judgeMatch(Attempt& attempt) const;

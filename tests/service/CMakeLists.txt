@@ -7,8 +7,10 @@ add_dependencies(test_service rivermap-server rivermap-map)
 # navigation pass from sweep 300, and the survey itself), each scored per section kind. Two maps of the
 # tiny survey:
 #  - from its ground truth: isolates the service (uploads, relocalization, corrections by scan time) from
-#    the error of the offline trajectory the map is built from; at sensor rate with an upload every 5 s
-#    (every 10 s leaves 11-16 cm in tiny's 120 m cover). The issue asks 10 cm in the long cover; measured
+#    the error of the offline trajectory the map is built from; at twice the sensor rate (--rate 2: the
+#    localizer applies corrections by scan time; measured 2026-12-22 at rate 2: 1.6-1.8 cm overall, 0.7-1.0 cm
+#    long cover, as at rate 1, in half the 161 s) with an upload every 50 sweeps (every 100 sweeps left 11-16 cm
+#    in tiny's 120 m cover). The issue asks 10 cm in the long cover; measured
 #    6.6-8.3 cm, and 6.6-11.6 cm after the relocalizer's stricter inlier check: gated at 15 cm;
 #  - from its least-squares trajectory (tests/odometry's regression run): the product chain, whose long
 #    cover inherits that trajectory's error there (docs/service.md has both); gated above its measured spread.
@@ -26,7 +28,7 @@ set_tests_properties(service_tiny_map_adjusted PROPERTIES FIXTURES_REQUIRED odom
 
 set(_boats --boat "boat-1=${_tiny}/navigation" --boat "boat-2=${_tiny}/navigation@300" --boat "boat-3=${_tiny}/survey")
 add_test(NAME service_fleet_three_boats_tiny
-  COMMAND rivermap-fleet --map "${_service}/tiny_map_gt" --out "${_service}/fleet" --rate 1 --every 50 ${_boats})
+  COMMAND rivermap-fleet --map "${_service}/tiny_map_gt" --out "${_service}/fleet" --rate 2 --every 50 ${_boats})
 set_tests_properties(service_fleet_three_boats_tiny PROPERTIES FIXTURES_REQUIRED service_tiny_map_gt
   FIXTURES_SETUP service_fleet TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME service_fleet_three_boats_tiny_product_chain

@@ -422,7 +422,7 @@ std::optional<Relocalizer::FineMatch> Relocalizer::registerAlternative(Attempt& 
   const auto stage = Clock::now();
   FineMatch match = refine(T_start, attempt.pull);
   const Eigen::Isometry3d& T = match.T_map_sensor;
-  const bool same_valley = onProfiledStretch(attempt.best, Eigen::Vector3d(T.translation().x(), T.translation().y(), yawOf(T.linear())));
+  const bool same_valley = !config_.profile_same_valley_peaks && onProfiledStretch(attempt.best, Eigen::Vector3d(T.translation().x(), T.translation().y(), yawOf(T.linear())));
   if (!same_valley) profileFine(attempt, match);
   attempt.result.timings.fine_ms += msSince(stage);
   if (same_valley) return std::nullopt;

@@ -75,6 +75,9 @@ struct RelocalizerConfig {
   double min_overlap = 0.20;            ///< coarse score (mean likelihood) below this: no_map
   double ambiguity_ratio = 0.90;        ///< distinct peaks scoring at least this fraction of the best are refined
   std::size_t max_peak_checks = 3;      ///< at most this many of them
+  /// A refined peak whose ICP ends on the stretch the answer's profile covered is that valley and gets no
+  /// profile of its own; true: it is profiled anyway (as before 2026-12-22, for benchmarks' baselines).
+  bool profile_same_valley_peaks = false;
   double ambiguity_margin = 8.0;        ///< a solution elsewhere costing less than best + this (tau^2 units): ambiguous
   double same_solution_m = 0.3;         ///< refined peaks closer than this (and same_solution_rad) are one solution
   double same_solution_rad = 0.0175;    ///< 1 deg

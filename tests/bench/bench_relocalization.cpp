@@ -159,6 +159,55 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const std::vector<Eigen::Vector3d>& po
 
 }  // namespace
 
+double mean(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
+}
+
+bool tileKnob(const std::string& key) {
+  for (const char* name : {"point_spacing_m", "normal_radius_m", "max_thickness_m", "voxel_size_m", "grid_resolution_m", "grid_sigma_m"})
+    if (key == name) return true;
+  return false;
+}
+
+// Applies `--set KEY=VALUE` settings; `tile_config` null: relocalizer settings only (a baseline shares the tiles).
+void applySettings(const std::vector<std::string>& settings, rivermap::relocalization::RelocalizerConfig& config,
+                   rivermap::map_store::MapTileConfig* tile_config) {
+  rivermap::map_store::MapTileConfig unused;
+  rivermap::map_store::MapTileConfig& tiles = tile_config ? *tile_config : unused;
+  std::map<std::string, double*> knobs{
+      {"wide_iterations_d", nullptr}, {"wide_min_scale_m", &config.wide_min_scale_m}, {"hold_sigma_m", &config.hold_sigma_m},
+      {"min_evidence", &config.min_evidence}, {"evidence_offset_m", &config.valley.evidence_offset_m},
+      {"valley_step_m", &config.valley.step_m}, {"valley_tau_m", &config.valley.tau_m}, {"distinct_m", &config.valley.distinct_m},
+      {"ambiguity_ratio", &config.ambiguity_ratio}, {"ambiguity_margin", &config.ambiguity_margin},
+      {"min_overlap", &config.min_overlap}, {"min_inlier_ratio", &config.min_inlier_ratio}, {"max_fitness_m", &config.max_fitness_m},
+      {"inlier_distance_m", &config.inlier_distance_m},
+      {"yaw_step_cells", &config.coarse.yaw_step_cells}, {"coarse_max_range_m", &config.coarse.max_range_m},
+      {"distinct_distance_m", &config.coarse.distinct_distance_m}, {"fine_voxel_m", &config.scan.fine_voxel_m},
+      {"min_scale_m", &config.icp.min_scale_m}, {"capture_m", &config.capture_m}, {"search_radius_m", &config.search_radius_m},
+      {"point_spacing_m", &tiles.points.point_spacing_m}, {"normal_radius_m", &tiles.points.normal_radius_m},
+      {"max_thickness_m", &tiles.points.max_thickness_m}, {"voxel_size_m", &tiles.points.voxel_size_m},
+      {"grid_resolution_m", &tiles.grid.resolution_m}, {"grid_sigma_m", &tiles.grid.sigma_m}};
+  for (const auto& setting : settings) {
+    const auto eq = setting.find('=');
+    const std::string key = setting.substr(0, eq);
+    const double value = eq == std::string::npos ? 0.0 : std::stod(setting.substr(eq + 1));
+    if (key == "wide_iterations") config.wide_iterations = static_cast<int>(value);
+    else if (key == "iterations") config.icp.max_iterations = static_cast<int>(value);
+    else if (key == "coarse_points") config.coarse.max_points = static_cast<std::size_t>(value);
+    else if (key == "fine_points") config.scan.max_fine_points = static_cast<std::size_t>(value);
+    else if (key == "valley_half_steps") config.valley.half_steps = static_cast<int>(value);
+    else if (key == "valley_iterations") config.valley.iterations = static_cast<int>(value);
+    else if (key == "profile_points") config.profile_points = static_cast<std::size_t>(value);
+    else if (key == "max_peak_checks") config.max_peak_checks = static_cast<std::size_t>(value);
+    else if (key == "profile_same_valley_peaks") config.profile_same_valley_peaks = value != 0.0;
+    else if (knobs.count(key) && knobs[key] && (tile_config || !tileKnob(key))) *knobs[key] = value;
+    else throw rivermap::InputError(std::string(tile_config ? "--set" : "--baseline-set") + ": unknown setting '" + key + "'");
+    std::printf("%s %s = %g\n", tile_config ? "setting" : "baseline setting", key.c_str(), value);
+  }
+}
+
 int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
@@ -174,7 +223,8 @@ int main(int argc, char** argv) {
   double upload_voxel_m = 0.25;
   bool skip_pcl = false, verbose = false, diagnose = false;
   std::string csv_path;
-  std::vector<std::string> settings;
+  std::vector<std::string> settings, baseline_settings;
+  bool baseline = false;
   app.add_option("--navigation", navigation_dir, "pass whose scans are relocalized")->capture_default_str();
   app.add_option("--survey", survey_dir, "pass the map is built from (ground truth) when --map is not given")->capture_default_str();
   app.add_option("--map", map_dir, "a map folder (rivermap-map) instead of the ground-truth map of --survey");
@@ -195,6 +245,12 @@ int main(int argc, char** argv) {
   app.add_option("--icp-distance", icp_distance, "PCL ICP maximum correspondence distance [m]")->capture_default_str();
   app.add_option("--icp-iterations", icp_iterations, "PCL ICP iterations")->capture_default_str();
   app.add_option("--set", settings, "override a relocalizer setting, e.g. --set wide_iterations=20 (see the list in the source)");
+  app.add_flag("--baseline", baseline,
+               "also run a baseline relocalizer (default settings plus --baseline-set) on every class A and B case just\n"
+               "before the product one, in this process on the same tiles, and print both with the ratio of their times");
+  app.add_option("--baseline-set", baseline_settings,
+                 "a relocalizer setting of the baseline, e.g. --baseline-set profile_same_valley_peaks=1 (the relocalizer before\n"
+                 "2026-12-22); map (tile) settings are not allowed");
   app.add_option("--csv", csv_path, "one line per rivermap case (class, frame, section, status, errors, scores, timings)");
   app.add_flag("-v,--verbose", verbose, "one line per refused or wrong case");
   app.add_flag("--diagnose", diagnose, "with -v: also relocalize wrong cases from the truth with a tight prior");
@@ -210,37 +266,9 @@ int main(int argc, char** argv) {
     const auto map_start = Clock::now();
     rivermap::map_store::MapTileConfig tile_config;
     rivermap::relocalization::RelocalizerConfig config;
-    {
-      std::map<std::string, double*> knobs{
-          {"wide_iterations_d", nullptr}, {"wide_min_scale_m", &config.wide_min_scale_m}, {"hold_sigma_m", &config.hold_sigma_m},
-          {"min_evidence", &config.min_evidence}, {"evidence_offset_m", &config.valley.evidence_offset_m},
-          {"valley_step_m", &config.valley.step_m}, {"valley_tau_m", &config.valley.tau_m}, {"distinct_m", &config.valley.distinct_m},
-          {"ambiguity_ratio", &config.ambiguity_ratio}, {"ambiguity_margin", &config.ambiguity_margin},
-          {"min_overlap", &config.min_overlap}, {"min_inlier_ratio", &config.min_inlier_ratio}, {"max_fitness_m", &config.max_fitness_m},
-          {"inlier_distance_m", &config.inlier_distance_m},
-          {"yaw_step_cells", &config.coarse.yaw_step_cells}, {"coarse_max_range_m", &config.coarse.max_range_m},
-          {"distinct_distance_m", &config.coarse.distinct_distance_m}, {"fine_voxel_m", &config.scan.fine_voxel_m},
-          {"min_scale_m", &config.icp.min_scale_m}, {"capture_m", &config.capture_m}, {"search_radius_m", &config.search_radius_m},
-          {"point_spacing_m", &tile_config.points.point_spacing_m}, {"normal_radius_m", &tile_config.points.normal_radius_m},
-          {"max_thickness_m", &tile_config.points.max_thickness_m}, {"voxel_size_m", &tile_config.points.voxel_size_m},
-          {"grid_resolution_m", &tile_config.grid.resolution_m}, {"grid_sigma_m", &tile_config.grid.sigma_m}};
-      for (const auto& setting : settings) {
-        const auto eq = setting.find('=');
-        const std::string key = setting.substr(0, eq);
-        const double value = eq == std::string::npos ? 0.0 : std::stod(setting.substr(eq + 1));
-        if (key == "wide_iterations") config.wide_iterations = static_cast<int>(value);
-        else if (key == "iterations") config.icp.max_iterations = static_cast<int>(value);
-        else if (key == "coarse_points") config.coarse.max_points = static_cast<std::size_t>(value);
-        else if (key == "fine_points") config.scan.max_fine_points = static_cast<std::size_t>(value);
-        else if (key == "valley_half_steps") config.valley.half_steps = static_cast<int>(value);
-        else if (key == "valley_iterations") config.valley.iterations = static_cast<int>(value);
-        else if (key == "profile_points") config.profile_points = static_cast<std::size_t>(value);
-        else if (key == "max_peak_checks") config.max_peak_checks = static_cast<std::size_t>(value);
-        else if (knobs.count(key) && knobs[key]) *knobs[key] = value;
-        else throw rivermap::InputError("--set: unknown setting '" + key + "'");
-        std::printf("setting %s = %g\n", key.c_str(), value);
-      }
-    }
+    applySettings(settings, config, &tile_config);
+    rivermap::relocalization::RelocalizerConfig baseline_config;
+    applySettings(baseline_settings, baseline_config, nullptr);
     rivermap::relocalization::TileLoadStats load;
     std::vector<Eigen::Vector3f> map_points;
     std::string map_name;
@@ -360,15 +388,25 @@ int main(int argc, char** argv) {
     if (csv)
       std::fprintf(csv, "class,scan,frame,section,status,h_err_m,yaw_err_deg,err_3d_m,rot_err_deg,coarse_score,second_ratio,inlier_ratio,"
                         "fitness_m,sigma_x_m,sigma_y_m,sigma_yaw_deg,coarse_ms,fine_ms,total_ms,nodes,cost,evidence,second_gap,shift_m,dx_m,dy_m,dyaw_deg,reason\n");
-    Tally ours[2];
+    Tally ours[2], theirs[2];
+    std::size_t answered_otherwise[2] = {0, 0};
+    rivermap::relocalization::Relocalizer baseline_relocalizer(*tiles, baseline_config);
     std::vector<double> coarse_ms[2], fine_ms[2], nodes[2], yaws[2];
     for (int c = 0; c < 2; ++c)
       for (const Case& k : cases[c]) {
-        const auto result = relocalizer.relocalize(request(k));
         const auto& gt = truth[frame_of[k.scan]].T_map_frame;
+        const std::string section = sectionOf(labels, truth[frame_of[k.scan]].stamp_s);
+        rivermap::relocalization::RelocalizationResult before;
+        if (baseline) {  // just before the product one: the same case, the same tiles, the machine in the same state
+          before = baseline_relocalizer.relocalize(request(k));
+          theirs[c].add(before.status == RelocalizationStatus::kOk, toString(before.status), errorsOf(before.T_map_sensor, gt),
+                        before.timings.total_ms, section);
+        }
+        const auto result = relocalizer.relocalize(request(k));
         const Errors e = errorsOf(result.T_map_sensor, gt);
         const bool ok = result.status == RelocalizationStatus::kOk;
-        ours[c].add(ok, toString(result.status), e, result.timings.total_ms, sectionOf(labels, truth[frame_of[k.scan]].stamp_s));
+        ours[c].add(ok, toString(result.status), e, result.timings.total_ms, section);
+        if (baseline && (before.status != result.status || !before.T_map_sensor.isApprox(result.T_map_sensor, 1e-9))) ++answered_otherwise[c];
         coarse_ms[c].push_back(result.timings.coarse_ms);
         nodes[c].push_back(static_cast<double>(result.coarse_nodes));
         yaws[c].push_back(static_cast<double>(result.coarse_yaw_steps));
@@ -489,6 +527,8 @@ int main(int argc, char** argv) {
     std::printf("%-22s %-6s %6s %8s %8s %8s %6s %9s %9s %8s %8s  %s\n", "method", "class", "cases", "success%", "strict%", "wrong-ok%",
                 "gross", "h err m", "yaw deg", "p50 ms", "p99 ms", "statuses");
     for (int c = 0; c < 2; ++c) printRow("rivermap", classes[c].name, ours[c]);
+    if (baseline)
+      for (int c = 0; c < 2; ++c) printRow("rivermap (baseline)", classes[c].name, theirs[c]);
     if (!skip_pcl)
       for (int c = 0; c < 2; ++c) {
         printRow("PCL NDT", classes[c].name, ndt_tally[c]);
@@ -519,6 +559,12 @@ int main(int argc, char** argv) {
                     percentile(ndt_tally[c].ms, 0.5) / std::max(1e-9, percentile(ours[c].ms, 0.5)),
                     percentile(icp_tally[c].ms, 0.5) / std::max(1e-9, percentile(ours[c].ms, 0.5)));
     }
+    if (baseline)
+      for (int c = 0; c < 2; ++c)
+        std::printf("baseline class %s: mean %.1f ms vs rivermap %.1f ms, ratio rivermap / baseline %.3f (p50 %.3f); %zu of %zu cases "
+                    "answered otherwise (status or pose)\n", classes[c].name, mean(theirs[c].ms), mean(ours[c].ms),
+                    mean(ours[c].ms) / std::max(1e-9, mean(theirs[c].ms)),
+                    percentile(ours[c].ms, 0.5) / std::max(1e-9, percentile(theirs[c].ms, 0.5)), answered_otherwise[c], ours[c].cases);
     std::printf("peak resident memory %.0f MiB\n", peakMiB());
     const bool outside_ok = far_tally.statuses["no_map"] == far_tally.cases;
     return outside_ok && ours[0].gross_ok + ours[1].gross_ok + kidnapped_tally.ok == 0 ? 0 : 1;

@@ -186,6 +186,31 @@ std::vector<std::string> stringsOf(const Sequence& sequence) {
   return out;
 }
 
+MapChangeRow rowOf(const rivermap_msg_MapChangeEntry& e) {
+  MapChangeRow row;
+  row.state = stateName(e.state);
+  row.kind = e.kind == rivermap_msg_CHANGE_REMOVED ? "removed" : e.kind == rivermap_msg_CHANGE_ADDED ? "added" : "unknown";
+  row.voxels = e.voxels;
+  row.voxel_m = e.voxel_m;
+  for (int a = 0; a < 3; ++a) {
+    row.min_m[a] = e.min_m[a];
+    row.max_m[a] = e.max_m[a];
+  }
+  row.boats = stringsOf(e.boats);
+  row.days = stringsOf(e.days);
+  row.boat_count = e.boat_count;
+  row.day_count = e.day_count;
+  row.first_seen_utc = dds::fromBounded(e.first_seen_utc);
+  row.last_seen_utc = dds::fromBounded(e.last_seen_utc);
+  row.votes_changed = e.votes_changed;
+  row.votes_same = e.votes_same;
+  row.applied_map_version = e.applied_map_version;
+  row.applied_utc = dds::fromBounded(e.applied_utc);
+  row.points_added = e.points_added;
+  row.points_removed = e.points_removed;
+  return row;
+}
+
 }  // namespace
 
 void FleetView::onMapChanges(const rivermap_msg_MapChangeList& list, double host_s) {
@@ -202,31 +227,7 @@ void FleetView::onMapChanges(const rivermap_msg_MapChangeList& list, double host
   record.persistent = list.persistent;
   record.applied = list.applied;
   record.changes.clear();
-  for (std::uint32_t i = 0; i < list.changes._length; ++i) {
-    const rivermap_msg_MapChangeEntry& e = list.changes._buffer[i];
-    MapChangeRow row;
-    row.state = stateName(e.state);
-    row.kind = e.kind == rivermap_msg_CHANGE_REMOVED ? "removed" : e.kind == rivermap_msg_CHANGE_ADDED ? "added" : "unknown";
-    row.voxels = e.voxels;
-    row.voxel_m = e.voxel_m;
-    for (int a = 0; a < 3; ++a) {
-      row.min_m[a] = e.min_m[a];
-      row.max_m[a] = e.max_m[a];
-    }
-    row.boats = stringsOf(e.boats);
-    row.days = stringsOf(e.days);
-    row.boat_count = e.boat_count;
-    row.day_count = e.day_count;
-    row.first_seen_utc = dds::fromBounded(e.first_seen_utc);
-    row.last_seen_utc = dds::fromBounded(e.last_seen_utc);
-    row.votes_changed = e.votes_changed;
-    row.votes_same = e.votes_same;
-    row.applied_map_version = e.applied_map_version;
-    row.applied_utc = dds::fromBounded(e.applied_utc);
-    row.points_added = e.points_added;
-    row.points_removed = e.points_removed;
-    record.changes.push_back(std::move(row));
-  }
+  for (std::uint32_t i = 0; i < list.changes._length; ++i) record.changes.push_back(rowOf(list.changes._buffer[i]));
   record.host_s = host_s;
 }
 

@@ -10,15 +10,12 @@
 #include <stdexcept>
 #include <unordered_set>
 
-#include "server/map_store/tile_search_file.hpp"
+#include "server/map_store/tile_files.hpp"
 #include "server/map_update/change_list_json.hpp"
 #include "shared/core/input_error.hpp"
-#include "shared/io/atomic_file.hpp"
 #include "shared/io/folder_exchange.hpp"
-#include "shared/io/lidar_pcd.hpp"
 #include "shared/map/autoware_metadata.hpp"
 #include "shared/map/map_folder.hpp"
-#include "shared/map/sha256.hpp"
 
 namespace rivermap::map_update {
 
@@ -156,22 +153,10 @@ map::MapUpdateRecord recordOf(const MapChange& change, double voxel_m, long long
 /// The edited tile's files written into the staging folder, its entry updated.
 void writeTile(const fs::path& staging, map::TileEntry& entry, TileEdit& tile, const map_store::MapTileGeometry& geometry,
                const map_store::MapTileConfig& search) {
-  entry.pcd = map::tilePcdPath(entry.id);
-  entry.bt = map::tileBtPath(entry.id);
-  entry.points = tile.points_m.size();
-  io::writeXyzPcd(staging / entry.pcd, tile.points_m);
   tile.tree->prune();
   std::ostringstream bt;
   tile.tree->writeBinary(bt);
-  io::writeFileAtomically(staging / entry.bt, bt.str());
-  entry.pcd_sha256 = map::sha256FileHex(staging / entry.pcd);
-  entry.bt_sha256 = map::sha256Hex(bt.str());
-  map_store::storeTileSearch(staging, entry, tile.points_m, geometry, search);
-  entry.bounds_min_m = entry.bounds_max_m = tile.points_m.front().cast<double>();
-  for (const auto& p : tile.points_m) {
-    entry.bounds_min_m = entry.bounds_min_m.cwiseMin(p.cast<double>());
-    entry.bounds_max_m = entry.bounds_max_m.cwiseMax(p.cast<double>());
-  }
+  map_store::writeTileFiles(staging, entry, tile.points_m, bt.str(), geometry, search);
 }
 
 /// Every file of the old folder that the update does not rewrite, linked into the staging folder.

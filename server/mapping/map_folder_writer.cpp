@@ -4,15 +4,13 @@
 #include <ctime>
 #include <optional>
 
+#include "server/map_store/tile_files.hpp"
 #include "server/map_store/tile_search_file.hpp"
 #include "server/mapping/projection_match.hpp"
 #include "shared/core/input_error.hpp"
-#include "shared/io/atomic_file.hpp"
 #include "shared/io/folder_exchange.hpp"
-#include "shared/io/lidar_pcd.hpp"
 #include "shared/map/autoware_metadata.hpp"
 #include "shared/map/map_folder.hpp"
-#include "shared/map/sha256.hpp"
 
 namespace rivermap::mapping {
 
@@ -74,20 +72,8 @@ WriteSummary writeMapFolder(const fs::path& folder_in, const BuiltMap& built) {
   for (const auto& tile : built.tiles) {
     map::TileEntry entry;
     entry.id = tile.id;
-    entry.pcd = map::tilePcdPath(tile.id);
-    entry.bt = map::tileBtPath(tile.id);
-    entry.points = tile.points.size();
-    io::writeXyzPcd(staging.path() / entry.pcd, tile.points);
-    io::writeFileAtomically(staging.path() / entry.bt, tile.bt);
-    entry.pcd_sha256 = map::sha256FileHex(staging.path() / entry.pcd);
-    entry.bt_sha256 = map::sha256Hex(tile.bt);
-    map_store::storeTileSearch(staging.path(), entry, tile.points, geometry, search_config);  // the relocalizer's structures
+    map_store::writeTileFiles(staging.path(), entry, tile.points, tile.bt, geometry, search_config);  // with the relocalizer's structures
     summary.bytes += fs::file_size(staging.path() / entry.pcd) + tile.bt.size() + fs::file_size(staging.path() / entry.search);
-    entry.bounds_min_m = entry.bounds_max_m = tile.points.front().cast<double>();
-    for (const auto& p : tile.points) {
-      entry.bounds_min_m = entry.bounds_min_m.cwiseMin(p.cast<double>());
-      entry.bounds_max_m = entry.bounds_max_m.cwiseMax(p.cast<double>());
-    }
     const map::TileEntry* before = old ? old->findTile(tile.id) : nullptr;
     if (!before) {
       entry.version = 1;

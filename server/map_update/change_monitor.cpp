@@ -7,6 +7,7 @@
 #include "server/map_update/change_list_json.hpp"
 #include "shared/core/clocks.hpp"
 #include "shared/io/atomic_file.hpp"
+#include "shared/io/file_lock.hpp"
 
 namespace rivermap::map_update {
 
@@ -15,6 +16,8 @@ ChangeMonitor::ChangeMonitor(const ChangeMonitorConfig& config, double tile_size
     : config_(config), tile_size_m_(tile_size_m), map_version_(map_version), load_tile_(std::move(load_tile)),
       update_map_(std::move(update_map)), on_list_(std::move(on_list)), free_space_(tile_size_m), evidence_(config.evidence) {
   stats_.map_version = map_version;
+  if (!config_.changes_file.empty())
+    list_lock_ = std::make_unique<io::FileLock>(config_.changes_file.string() + ".lock", "the map change list " + config_.changes_file.string());
   if (config_.judge_additions_by_free_space)
     evidence_.setSeenFree([this](const Eigen::Vector3d& p_map) { return free_space_.seenFree(p_map); });
   resume();

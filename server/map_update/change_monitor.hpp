@@ -12,6 +12,7 @@
 #include <deque>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -20,6 +21,10 @@
 #include "server/map_update/map_change_writer.hpp"
 #include "server/map_update/map_free_space.hpp"
 #include "shared/map/tile_id.hpp"
+
+namespace rivermap::io {
+class FileLock;
+}
 
 namespace rivermap::map_update {
 
@@ -65,7 +70,8 @@ using ChangeListListener = std::function<void(const std::vector<MapChange>& chan
 class ChangeMonitor {
  public:
   /// Reads the evidence an earlier run left beside the list (of the same map version; another version's is
-  /// left alone, logged, and overwritten); throws InputError naming the file and field when it cannot be read.
+  /// left alone, logged, and overwritten); throws InputError naming the file and field when it cannot be read,
+  /// or naming the list when another monitor (another server) holds it (`<list>.lock`).
   /// `update_map` empty: changes are listed, never applied. `on_list`: also told the list at each write
   /// (with or without a changes file).
   ChangeMonitor(const ChangeMonitorConfig& config, double tile_size_m, long long map_version, TileFilesLoader load_tile,
@@ -98,6 +104,7 @@ class ChangeMonitor {
   void resume();
 
   ChangeMonitorConfig config_;
+  std::unique_ptr<io::FileLock> list_lock_;  ///< one monitor per change list: two would overwrite each other's evidence
   double tile_size_m_;
   long long map_version_;
   TileFilesLoader load_tile_;

@@ -13,6 +13,7 @@
 #include "server/map_store/tile_files.hpp"
 #include "server/map_update/change_list_json.hpp"
 #include "shared/core/input_error.hpp"
+#include "shared/io/file_lock.hpp"
 #include "shared/io/folder_exchange.hpp"
 #include "shared/map/autoware_metadata.hpp"
 #include "shared/map/map_folder.hpp"
@@ -174,6 +175,7 @@ MapUpdateSummary writeMapUpdate(const fs::path& map_folder, const std::vector<Ma
                                 const map_store::MapTileConfig& search) {
   const fs::path normal = fs::absolute(map_folder).lexically_normal();
   const fs::path folder = normal.has_filename() ? normal : normal.parent_path();  // "map/" -> "map": staged beside it
+  const io::FileLock lock(io::folderLockFile(folder), "map folder " + folder.string());  // against a rebuild or another server
   map::MapManifest manifest = map::readMapFolder(folder);
   MapUpdateSummary summary;
   summary.map_version = manifest.map_version;

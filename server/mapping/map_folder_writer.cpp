@@ -8,6 +8,7 @@
 #include "server/map_store/tile_search_file.hpp"
 #include "server/mapping/projection_match.hpp"
 #include "shared/core/input_error.hpp"
+#include "shared/io/file_lock.hpp"
 #include "shared/io/folder_exchange.hpp"
 #include "shared/map/autoware_metadata.hpp"
 #include "shared/map/map_folder.hpp"
@@ -52,8 +53,9 @@ WriteSummary writeMapFolder(const fs::path& folder_in, const BuiltMap& built) {
   const fs::path folder = fs::absolute(folder_in).lexically_normal();
   const fs::path target = folder.has_filename() ? folder : folder.parent_path();  // "map/" -> "map"
   checkOutputFolder(target, built.projection);
-  const auto old = existingMap(target);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  const io::FileLock lock(io::folderLockFile(target), "map folder " + target.string());  // a server's update waits for the next period
+  const auto old = existingMap(target);
   io::StagingFolder staging(target);
   fs::create_directories(staging.path() / map::kTilesFolder);
 

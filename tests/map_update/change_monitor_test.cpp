@@ -12,6 +12,7 @@
 #include "shared/core/input_error.hpp"
 #include "shared/io/atomic_file.hpp"
 #include "tests/map_update/box_river.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace rivermap::map_update {
 namespace {
@@ -162,6 +163,15 @@ TEST_F(map_update_ChangeMonitor, ResumesTheEvidenceOfAnEarlierRunOfTheSameMap) {
     EXPECT_FALSE(monitor.stats().resumed);
     EXPECT_TRUE(monitor.changes().empty());
   }
+}
+
+// Two servers on one change list would overwrite each other's evidence: the second one is refused.
+TEST_F(map_update_ChangeMonitor, TwoMonitorsCannotShareOneList) {
+  ChangeMonitorConfig config = withoutTrees();
+  config.changes_file = folder_ / "map_changes.json";
+  const ChangeMonitor first(config, kTileSize_m, 7, loader());
+  const std::string error = rivermap::test::errorOf([&] { ChangeMonitor second(config, kTileSize_m, 7, loader()); });
+  EXPECT_NE(error.find("the map change list " + config.changes_file.string() + " is in use by pid"), std::string::npos) << error;
 }
 
 TEST_F(map_update_ChangeMonitor, ADamagedEvidenceFileIsRefusedNamingTheFileAndField) {

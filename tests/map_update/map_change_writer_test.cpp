@@ -3,6 +3,7 @@
 // written for one boat's pass or a damaged tile; unchanged tiles byte for byte and still loaded in a server's
 // tile store after its reload; and the server's monitor applying the changes itself.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <octomap/OcTree.h>
 
 #include <array>
@@ -17,6 +18,7 @@
 #include "server/mapping/map_folder_writer.hpp"
 #include "shared/core/input_error.hpp"
 #include "shared/io/atomic_file.hpp"
+#include "shared/io/file_lock.hpp"
 #include "shared/map/map_folder.hpp"
 #include "tests/map_update/box_river.hpp"
 #include "tests/support/test_support.hpp"
@@ -211,6 +213,24 @@ TEST_F(map_update_MapChangeWriter, ADamagedTileLeavesTheMapAsItWas) {
   EXPECT_NE(error.find("checksum"), std::string::npos) << error;
   EXPECT_EQ(filesOf(folder_), files);
   EXPECT_EQ(map::readMapFolder(folder_).map_version, 1);
+}
+
+// A map folder another writer holds (rivermap-map build, a second server) is left alone, the holder named;
+// the changes go in once it is free.
+TEST_F(map_update_MapChangeWriter, AMapFolderInUseIsNamedAndLeftAsItWas) {
+  for (int day = 0; day < 2; ++day)
+    for (const char* boat : {"boat-1", "boat-2", "boat-3"}) sail(kChanged, boat, day);
+  const auto files = filesOf(folder_);
+  {
+    const io::FileLock builder(io::folderLockFile(folder_), "map folder (a build)");
+    const std::string error = rivermap::test::errorOf([&] { writeMapUpdate(folder_, persistent(), kVoxel_m); });
+    EXPECT_NE(error.find("is in use by pid " + std::to_string(::getpid())), std::string::npos) << error;
+    EXPECT_NE(error.find(io::folderLockFile(folder_).string()), std::string::npos) << error;
+    EXPECT_EQ(filesOf(folder_), files);
+    EXPECT_EQ(map::readMapFolder(folder_).map_version, 1);
+  }
+  EXPECT_TRUE(writeMapUpdate(folder_, persistent(), kVoxel_m).changed);
+  EXPECT_EQ(map::readMapFolder(folder_).map_version, 2);
 }
 
 TEST_F(map_update_MapChangeWriter, UnchangedTilesStayLoadedAcrossTheStoresReload) {

@@ -2,6 +2,8 @@
 // failed write leaves the old folder as it was.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "server/mapping/map_folder_writer.hpp"
 #include "shared/io/atomic_file.hpp"
 #include "shared/map/map_folder.hpp"
@@ -38,7 +40,15 @@ BuiltMap builtMap(const std::vector<map::TileId>& tiles, float shift_m = 0.0f) {
   return built;
 }
 
-class mapping_writer : public test::TempDirTest {};
+class mapping_writer : public test::TempDirTest {
+ protected:
+  /// The names in the test's folder, where the map folder is written.
+  std::set<std::string> entriesBeside() const {
+    std::set<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(path(""))) names.insert(e.path().filename().string());
+    return names;
+  }
+};
 
 TEST_F(mapping_writer, NewMapThenRebuildsVersionOnlyWhatChanged) {
   const auto folder = path("map");
@@ -83,10 +93,8 @@ TEST_F(mapping_writer, NewMapThenRebuildsVersionOnlyWhatChanged) {
   EXPECT_FALSE(std::filesystem::exists(folder / map::tilePcdPath({-1, 2})));
   EXPECT_FALSE(std::filesystem::exists(folder / map::tileBtPath({-1, 2})));
   EXPECT_EQ(io::readFile(folder / map::tilePcdPath({0, 0})), before.at(map::tilePcdPath({0, 0})));
-  // Only the map folder is left beside it: no partial or old copy.
-  std::size_t entries = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(path(""))) ++entries;
-  EXPECT_EQ(entries, 1u);
+  // Only the map folder and its lock file are left beside it: no partial or old copy.
+  EXPECT_EQ(entriesBeside(), (std::set<std::string>{"map", "map.lock"}));
 }
 
 TEST_F(mapping_writer, RefusesAnotherProjectionAndForeignFolders) {
@@ -120,9 +128,7 @@ TEST_F(mapping_writer, AFailedWriteLeavesTheOldMap) {
   bad.tile_size_m = 12.5;
   EXPECT_NE(errorOf([&] { writeMapFolder(folder, bad); }), "(no InputError)");
   EXPECT_EQ(filesOf(folder), before);
-  std::size_t entries = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(path(""))) ++entries;
-  EXPECT_EQ(entries, 1u) << "the partial folder was not removed";
+  EXPECT_EQ(entriesBeside(), (std::set<std::string>{"map", "map.lock"})) << "the partial folder was not removed";
 }
 
 }  // namespace

@@ -21,12 +21,12 @@ gtest_discover_tests(test_onboard_decode DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT
   ENVIRONMENT "RIVERMAP_LIVE_PASS=${_tiny}/survey")
 
 # One live boat, no server: GNSS and odometry only, so that it compares with the recorded replay sweep for sweep.
-# Real time (166 s) but light (one boat, about half a core): it runs beside other tests, not alone (measured
-# 2026-12-22 beside two busy loops on the two cores: 1572 sweeps handled, its tests passed).
+# Alone (RUN_SERIAL): beside the other tests of a CI run it fell behind once and dropped a diagonal sweep
+# (2026-12-22), and its event log then no longer replayed to the same poses (9.3 mm apart).
 add_test(NAME onboard_live_tiny
   COMMAND rivermap-fleet --live --boat "boat-1=${_tiny}/survey" --out "${_onboard}/live" --port-offset 300)
 set_tests_properties(onboard_live_tiny PROPERTIES FIXTURES_REQUIRED onboard_tiny FIXTURES_SETUP onboard_live
-  TIMEOUT 400)
+  TIMEOUT 400 RUN_SERIAL TRUE)
 add_executable(test_onboard_live onboard_live_test.cpp)
 rivermap_target_defaults(test_onboard_live)
 target_link_libraries(test_onboard_live PRIVATE rivermap::onboard rivermap::eval GTest::gtest_main)
